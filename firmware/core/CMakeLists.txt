@@ -1,0 +1,3 @@
+visforce_firmware_module(visforce_core
+  SOURCES
+    status.cpp)

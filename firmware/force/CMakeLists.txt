@@ -1,0 +1,2 @@
+visforce_firmware_module(visforce_force
+  DEPENDS visforce_robot)

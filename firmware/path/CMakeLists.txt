@@ -1,0 +1,2 @@
+visforce_firmware_module(visforce_path
+  DEPENDS visforce_vision)

@@ -1,0 +1,2 @@
+visforce_firmware_module(visforce_rt
+  DEPENDS visforce_core)

@@ -1,0 +1,2 @@
+visforce_firmware_module(visforce_skills
+  DEPENDS visforce_tff visforce_path)

@@ -1,0 +1,2 @@
+visforce_firmware_module(visforce_tff
+  DEPENDS visforce_force)

@@ -1,0 +1,2 @@
+visforce_hal_module(visforce_hal_kuka361
+  DEPENDS visforce_hal_interfaces)

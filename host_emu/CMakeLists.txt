@@ -1,0 +1,1 @@
+# host_emu/: the POSIX emulator (plant, sensors, scenarios, runner). Filled in by the emulator work.

@@ -1,0 +1,10 @@
+# test/: unit (per module), scenario (closed loop in the emulator), timing (budgets,
+# benchmarks), fuzz, target (cross build and QEMU; configured by the cortex-m7 preset).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(VISFORCE_SANITIZER "" CACHE STRING "Sanitizer of this build (address, thread or empty)")
+
+add_subdirectory(support)
+add_subdirectory(unit)
+add_subdirectory(tools)

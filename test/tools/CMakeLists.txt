@@ -1,0 +1,7 @@
+# Tests of the project's own check scripts: a guard that never fires guards nothing.
+add_test(NAME tools.check_firmware_rules
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v test_check_firmware_rules
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(tools.check_firmware_rules PROPERTIES
+  LABELS "unit;tools"
+  ENVIRONMENT "VISFORCE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

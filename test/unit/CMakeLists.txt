@@ -1,0 +1,8 @@
+# One test executable per module folder (test/unit/<module>/), named unit_<module>.
+file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT children)
+foreach(child IN LISTS children)
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+    add_subdirectory(${child})
+  endif()
+endforeach()

@@ -1,0 +1,4 @@
+visforce_unit_test(unit_core
+  SOURCES
+    test_status.cpp
+  DEPENDS visforce_core)

@@ -1,0 +1,3 @@
+visforce_unit_test(unit_support
+  SOURCES
+    test_no_allocation.cpp)

@@ -1,0 +1,2 @@
+# tools/: the `visforce` CLI (one file per subcommand in tools/visforce/), scripts, toolchains.
+add_subdirectory(visforce)

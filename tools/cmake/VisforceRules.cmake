@@ -1,0 +1,210 @@
+# Build rules shared by every module.
+#
+#   visforce_firmware_module(<name> [SOURCES ...] [DEPENDS ...])
+#       A firmware/ module: compiled with the core's rules (no exceptions, no RTTI, no
+#       thread-safe statics, warnings as errors, EIGEN_NO_MALLOC). Header-only modules
+#       become INTERFACE libraries. Include root is firmware/ ("core/frames.hpp").
+#
+#   visforce_hal_module(<name> [SOURCES ...] [DEPENDS ...])
+#       Same rules, for the firmware-side parts of hal/ (schunk, kuka361, board drivers).
+#       Include roots are hal/include ("visforce/hal/can_port.hpp") and hal/ ("schunk/...").
+#
+#   visforce_host_library(<name> SOURCES ... [DEPENDS ...])
+#       Host-only code (hal/posix, host_emu, tools): standard C++20, exceptions allowed.
+#
+#   visforce_unit_test(<name> SOURCES ... [DEPENDS ...] [LABELS ...])
+#       A GoogleTest executable registered with CTest (label "unit" unless given).
+
+include_guard(GLOBAL)
+
+option(VISFORCE_WERROR "Treat warnings as errors in host code too" ON)
+
+set(VISFORCE_FIRMWARE_CXX_FLAGS
+  -fno-exceptions
+  -fno-rtti
+  -fno-threadsafe-statics
+  -fno-asynchronous-unwind-tables
+  -Wall -Wextra -Werror
+  -Wshadow
+  -Wnon-virtual-dtor
+  -Wcast-align
+  -Wundef
+  -Wdouble-promotion
+  -Wformat=2
+  -Wimplicit-fallthrough
+  -Wmissing-declarations
+  -Wnull-dereference)
+
+set(VISFORCE_FIRMWARE_DEFINITIONS EIGEN_NO_MALLOC)
+if(CMAKE_CROSSCOMPILING)
+  # No stream I/O on the board; keeps <sstream> and locales out of the image.
+  list(APPEND VISFORCE_FIRMWARE_DEFINITIONS EIGEN_NO_IO)
+endif()
+
+set(VISFORCE_HOST_CXX_FLAGS -Wall -Wextra -Wshadow -Wnon-virtual-dtor)
+if(VISFORCE_WERROR)
+  list(APPEND VISFORCE_HOST_CXX_FLAGS -Werror)
+endif()
+
+# The firmware rules as a target every firmware/hal module links PRIVATE (flags) and
+# PUBLIC (definitions, Eigen).
+add_library(visforce_firmware_flags INTERFACE)
+target_compile_options(visforce_firmware_flags INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:${VISFORCE_FIRMWARE_CXX_FLAGS}>)
+
+add_library(visforce_firmware_abi INTERFACE)
+target_compile_definitions(visforce_firmware_abi INTERFACE ${VISFORCE_FIRMWARE_DEFINITIONS})
+target_link_libraries(visforce_firmware_abi INTERFACE Eigen3::Eigen)
+
+function(_visforce_rules_module name include_dirs)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPENDS" ${ARGN})
+  if(M_SOURCES)
+    add_library(${name} STATIC ${M_SOURCES})
+    target_include_directories(${name} PUBLIC ${include_dirs})
+    target_link_libraries(${name} PUBLIC visforce_firmware_abi ${M_DEPENDS})
+    target_link_libraries(${name} PRIVATE visforce_firmware_flags)
+    set_property(GLOBAL APPEND PROPERTY VISFORCE_FIRMWARE_TARGETS ${name})
+  else()
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${include_dirs})
+    target_link_libraries(${name} INTERFACE visforce_firmware_abi ${M_DEPENDS})
+  endif()
+  add_library(visforce::${name} ALIAS ${name})
+endfunction()
+
+function(visforce_firmware_module name)
+  _visforce_rules_module(${name} "${PROJECT_SOURCE_DIR}/firmware" ${ARGN})
+endfunction()
+
+function(visforce_hal_module name)
+  _visforce_rules_module(${name}
+    "${PROJECT_SOURCE_DIR}/hal/include;${PROJECT_SOURCE_DIR}/hal" ${ARGN})
+endfunction()
+
+function(visforce_host_library name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPENDS;INCLUDES" ${ARGN})
+  add_library(${name} STATIC ${M_SOURCES})
+  target_compile_options(${name} PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
+  if(M_INCLUDES)
+    target_include_directories(${name} PUBLIC ${M_INCLUDES})
+  endif()
+  target_link_libraries(${name} PUBLIC ${M_DEPENDS})
+  add_library(visforce::${name} ALIAS ${name})
+endfunction()
+
+function(visforce_host_executable name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${M_SOURCES})
+  target_compile_options(${name} PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
+  target_link_libraries(${name} PRIVATE ${M_DEPENDS})
+endfunction()
+
+function(visforce_unit_test name)
+  cmake_parse_arguments(M "" "TIMEOUT" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  if(NOT M_LABELS)
+    set(M_LABELS unit)
+  endif()
+  if(NOT M_TIMEOUT)
+    set(M_TIMEOUT 300)
+  endif()
+  add_executable(${name} ${M_SOURCES})
+  target_compile_options(${name} PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
+  target_link_libraries(${name} PRIVATE ${M_DEPENDS} visforce_test_support GTest::gtest_main GTest::gmock)
+  gtest_discover_tests(${name}
+    DISCOVERY_MODE PRE_TEST
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    PROPERTIES LABELS "${M_LABELS}" TIMEOUT ${M_TIMEOUT}
+               ENVIRONMENT "VISFORCE_SOURCE_DIR=${PROJECT_SOURCE_DIR};VISFORCE_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+endfunction()
+
+# Every header under firmware/ must compile on its own under the firmware rules. This also
+# holds header-only templates to -fno-exceptions / -fno-rtti, which tests (built with the
+# host flags) would not.
+function(visforce_firmware_header_check)
+  file(GLOB_RECURSE headers CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/firmware/*.hpp)
+  set(sources)
+  foreach(h IN LISTS headers)
+    file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/firmware ${h})
+    string(MAKE_C_IDENTIFIER ${rel} id)
+    set(src ${CMAKE_BINARY_DIR}/header_check/${id}.cpp)
+    set(content "#include \"${rel}\"\n")
+    if(EXISTS ${src})
+      file(READ ${src} old)
+    else()
+      set(old "")
+    endif()
+    if(NOT old STREQUAL content)
+      file(WRITE ${src} ${content})
+    endif()
+    list(APPEND sources ${src})
+  endforeach()
+  if(sources)
+    add_library(visforce_firmware_header_check OBJECT ${sources})
+    target_include_directories(visforce_firmware_header_check PRIVATE
+      ${PROJECT_SOURCE_DIR}/firmware ${PROJECT_SOURCE_DIR}/hal/include ${PROJECT_SOURCE_DIR}/hal)
+    target_link_libraries(visforce_firmware_header_check PRIVATE
+      visforce_firmware_abi visforce_firmware_flags)
+  endif()
+endfunction()
+
+# The source-level rules of the core (tools/scripts/check_firmware_rules.py) run as part of
+# every build: a forbidden construct in firmware/ (or in the firmware-side parts of hal/) fails
+# the build, not only CI.
+set(VISFORCE_RULES_DIRS
+  ${PROJECT_SOURCE_DIR}/firmware
+  ${PROJECT_SOURCE_DIR}/hal/include
+  ${PROJECT_SOURCE_DIR}/hal/kuka361
+  ${PROJECT_SOURCE_DIR}/hal/schunk)
+
+function(visforce_firmware_rules_check)
+  set(globs)
+  foreach(d IN LISTS VISFORCE_RULES_DIRS)
+    list(APPEND globs ${d}/*.hpp ${d}/*.cpp ${d}/*.h ${d}/*.c)
+  endforeach()
+  file(GLOB_RECURSE fw_sources CONFIGURE_DEPENDS ${globs})
+  set(stamp ${CMAKE_BINARY_DIR}/firmware_rules.stamp)
+  add_custom_command(
+    OUTPUT ${stamp}
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/scripts/check_firmware_rules.py
+            ${VISFORCE_RULES_DIRS}
+    COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
+    DEPENDS ${fw_sources} ${PROJECT_SOURCE_DIR}/tools/scripts/check_firmware_rules.py
+    COMMENT "Checking firmware/ and hal/ (firmware side) against the core's rules"
+    VERBATIM)
+  add_custom_target(visforce_firmware_rules ALL DEPENDS ${stamp})
+endfunction()
+
+# visforce_firmware_image(<target> LINKER_SCRIPT <ld> [LINKER_INCLUDE_DIRS ...]
+#                         REGIONS "NAME=ORIGIN:LENGTH" ...)
+# Links a board image with its linker script and a map file, then, after every link:
+#   - writes <target>.bin (raw image for flashing),
+#   - prints text/data/bss and the use of each memory region against its budget, failing the
+#     build when over (tools/scripts/size_report.py),
+#   - fails the build if the image contains an allocator or exception-runtime symbol
+#     (tools/scripts/check_elf_symbols.py).
+function(visforce_firmware_image target)
+  cmake_parse_arguments(I "" "LINKER_SCRIPT" "LINKER_INCLUDE_DIRS;REGIONS" ${ARGN})
+  set_target_properties(${target} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${I_LINKER_SCRIPT})
+  set(bin_dir ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+  set(elf ${bin_dir}/${target}.elf)
+  set(ld_dirs)
+  foreach(d IN LISTS I_LINKER_INCLUDE_DIRS)
+    list(APPEND ld_dirs "-L${d}")
+  endforeach()
+  target_link_options(${target} PRIVATE
+    ${ld_dirs} -T${I_LINKER_SCRIPT} -Wl,-Map=${bin_dir}/${target}.map -Wl,--cref)
+  set(region_args)
+  foreach(r IN LISTS I_REGIONS)
+    list(APPEND region_args --region ${r})
+  endforeach()
+  add_custom_command(TARGET ${target} POST_BUILD
+    COMMAND ${CMAKE_OBJCOPY} -O binary ${elf} ${bin_dir}/${target}.bin
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/scripts/size_report.py
+            --readelf arm-none-eabi-readelf --elf ${elf} ${region_args}
+            --out ${bin_dir}/${target}.size.txt
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/scripts/check_elf_symbols.py
+            --nm ${CMAKE_NM} ${elf}
+    COMMENT "Image checks for ${target}: .bin, size against budget, no heap or exception symbols"
+    VERBATIM)
+endfunction()

@@ -1,0 +1,8 @@
+# The visforce CLI. Every cmd_*.cpp here is a subcommand that registers itself.
+find_package(CLI11 REQUIRED)
+file(GLOB subcommands CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+visforce_host_executable(visforce
+  SOURCES main.cpp ${subcommands}
+  DEPENDS CLI11::CLI11 visforce_core)
+target_include_directories(visforce PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(visforce PRIVATE VISFORCE_VERSION_STRING="${PROJECT_VERSION}")
