@@ -1,3 +1,4 @@
 visforce_firmware_module(visforce_core
   SOURCES
+    frames.cpp
     status.cpp)

@@ -1,4 +1,5 @@
 visforce_unit_test(unit_core
   SOURCES
+    test_frames.cpp
     test_status.cpp
   DEPENDS visforce_core)
