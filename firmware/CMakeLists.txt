@@ -8,3 +8,9 @@ endforeach()
 
 visforce_firmware_rules_check()
 visforce_firmware_header_check()
+
+# Everything in the core, for consumers that want all of it (benchmarks, the emulator, tools).
+add_library(visforce_firmware_all INTERFACE)
+foreach(module core rt robot force vision path tff skills partitions)
+  target_link_libraries(visforce_firmware_all INTERFACE visforce_${module})
+endforeach()

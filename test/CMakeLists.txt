@@ -8,3 +8,4 @@ set(VISFORCE_SANITIZER "" CACHE STRING "Sanitizer of this build (address, thread
 add_subdirectory(support)
 add_subdirectory(unit)
 add_subdirectory(tools)
+add_subdirectory(timing)

@@ -1,0 +1,13 @@
+# Google Benchmark programs: every bench_<name>.cpp here becomes build/<preset>/bin/bench_<name>,
+# linked against the whole core. They are run for the report (see docs/building.md), and ctest
+# only smoke-runs each one briefly so that they keep building and working.
+find_package(benchmark REQUIRED)
+file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src IN LISTS benches)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
+  target_link_libraries(${name} PRIVATE visforce_firmware_all benchmark::benchmark)
+  add_test(NAME timing.${name}.smoke COMMAND ${name} --benchmark_min_time=0.001)
+  set_tests_properties(timing.${name}.smoke PROPERTIES LABELS "timing" TIMEOUT 300)
+endforeach()
