@@ -1,4 +1,5 @@
 visforce_firmware_module(visforce_core
   SOURCES
     frames.cpp
+    least_squares.cpp
     status.cpp)
