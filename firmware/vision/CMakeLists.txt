@@ -1,2 +1,11 @@
 visforce_firmware_module(visforce_vision
+  SOURCES
+    alignment_features.cpp
+    camera_model.cpp
+    contour_geometry.cpp
+    contour_scanner.cpp
+    corner_detector.cpp
+    curvature.cpp
+    isef.cpp
+    relative_area.cpp
   DEPENDS visforce_core)

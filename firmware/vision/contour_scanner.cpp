@@ -1,0 +1,233 @@
+#include "vision/contour_scanner.hpp"
+
+#include <cmath>
+
+namespace visforce::vision {
+
+const char* to_string(ScanStatus s) {
+  switch (s) {
+    case ScanStatus::ok: return "ok";
+    case ScanStatus::no_start_point: return "no_start_point";
+    case ScanStatus::too_few_points: return "too_few_points";
+    case ScanStatus::jump: return "jump";
+    case ScanStatus::fit_failed: return "fit_failed";
+    case ScanStatus::invalid_config: return "invalid_config";
+  }
+  return "unknown";
+}
+
+namespace {
+
+double bilinear(const ImageView& img, double u, double v) {
+  int u0 = static_cast<int>(std::floor(u)), v0 = static_cast<int>(std::floor(v));
+  u0 = u0 > img.width() - 2 ? img.width() - 2 : u0;
+  v0 = v0 > img.height() - 2 ? img.height() - 2 : v0;
+  u0 = u0 < 0 ? 0 : u0;
+  v0 = v0 < 0 ? 0 : v0;
+  const double fu = u - u0, fv = v - v0;
+  const double p00 = img.at(u0, v0), p10 = img.at(u0 + 1, v0);
+  const double p01 = img.at(u0, v0 + 1), p11 = img.at(u0 + 1, v0 + 1);
+  return (1 - fv) * ((1 - fu) * p00 + fu * p10) + fv * ((1 - fu) * p01 + fu * p11);
+}
+
+// One scan line sampled into `buf`: sample m sits at a = a0 + m of the scan frame.
+struct LineSamples {
+  int count = 0;
+  double a0 = 0.0;
+};
+
+struct Geometry {
+  double u_c, v_c;      // frame origin, pixels
+  double ca, sa;        // cos/sin of the frame angle
+  bool rows;            // axis-aligned frame on integer rows: read pixels directly
+  int half_length;
+};
+
+LineSamples sample_line(const ImageView& img, const Geometry& g, double b, std::array<float, kMaxLineLength>& buf) {
+  LineSamples s;
+  if (g.rows) {
+    const int v = static_cast<int>(std::lround(g.v_c - b));
+    if (v < 0 || v >= img.height()) return s;
+    const int w = img.width() < kMaxLineLength ? img.width() : kMaxLineLength;
+    const std::uint8_t* p = img.row(v);
+    for (int u = 0; u < w; ++u) buf[static_cast<std::size_t>(u)] = static_cast<float>(p[u]);
+    s.count = w;
+    s.a0 = -g.u_c;
+    return s;
+  }
+  // Pixel position of scan-frame point (a, b): u = u_c + a·ca - b·sa, v = v_c - a·sa - b·ca.
+  const double u_b = g.u_c - b * g.sa, v_b = g.v_c - b * g.ca;
+  double a_lo = -1e9, a_hi = 1e9;
+  auto clip = [&](double origin, double slope, double max) {
+    // 0 <= origin + a·slope <= max
+    if (std::fabs(slope) < 1e-12) {
+      if (origin < 0.0 || origin > max) {
+        a_lo = 1.0;
+        a_hi = 0.0;
+      }
+      return;
+    }
+    double t0 = (0.0 - origin) / slope, t1 = (max - origin) / slope;
+    if (t0 > t1) {
+      const double t = t0;
+      t0 = t1;
+      t1 = t;
+    }
+    a_lo = t0 > a_lo ? t0 : a_lo;
+    a_hi = t1 < a_hi ? t1 : a_hi;
+  };
+  clip(u_b, g.ca, img.width() - 1.0);
+  clip(v_b, -g.sa, img.height() - 1.0);
+  if (g.half_length >= 0) {
+    a_lo = a_lo > -g.half_length ? a_lo : -g.half_length;
+    a_hi = a_hi < g.half_length ? a_hi : g.half_length;
+  }
+  if (!(a_hi >= a_lo)) return s;
+  const double first = std::ceil(a_lo - 1e-9);
+  int count = static_cast<int>(std::floor(a_hi + 1e-9) - first) + 1;
+  count = count > kMaxLineLength ? kMaxLineLength : count;
+  for (int m = 0; m < count; ++m) {
+    const double a = first + m;
+    buf[static_cast<std::size_t>(m)] = static_cast<float>(bilinear(img, u_b + a * g.ca, v_b - a * g.sa));
+  }
+  s.count = count;
+  s.a0 = first;
+  return s;
+}
+
+}  // namespace
+
+void fit_tangent(ContourScan& scan, const ScanConfig& config) {
+  std::array<double, kMaxScanLines> as{}, bs{};
+  int n = 0;
+  for (int k = 0; k < scan.n_lines; ++k) {
+    const ScanPoint& p = scan.points[static_cast<std::size_t>(k)];
+    if (p.status != EdgeStatus::ok) continue;
+    as[static_cast<std::size_t>(n)] = p.a;
+    bs[static_cast<std::size_t>(n)] = p.b;
+    ++n;
+  }
+  scan.n_found = n;
+  if (n < config.min_points || n < 2) {
+    scan.status = ScanStatus::too_few_points;
+    return;
+  }
+  const std::span<const double> sa(as.data(), static_cast<std::size_t>(n));
+  const std::span<const double> sb(bs.data(), static_cast<std::size_t>(n));
+  const auto fit = config.use_tls ? fit_line_tls(sa, sb) : fit_line_ols(sa, sb);  // (6.9)
+  if (!fit) {
+    scan.status = ScanStatus::fit_failed;
+    return;
+  }
+  TangentLine& t = scan.tangent;
+  t.fit = *fit;
+  const double angle = scan.frame_angle;
+  const double theta_s = contour_angle(*fit);
+  // The fitted line's point at b = 0 of the scan frame, in image-plane coordinates.
+  t.point_x = scan.origin_x_p + fit->b * std::cos(angle);
+  t.point_y = scan.origin_y_p + fit->b * std::sin(angle);
+  t.theta = theta_s + angle;
+  if (config.orient_by_polarity) {
+    // The normal (cos θ, sin θ) must point along +a where the grey level rises.
+    int votes = 0;
+    for (int k = 0; k < scan.n_lines; ++k) {
+      const ScanPoint& p = scan.points[static_cast<std::size_t>(k)];
+      if (p.status == EdgeStatus::ok) votes += p.rising ? 1 : -1;
+    }
+    const double along = std::cos(t.theta) * std::cos(angle) + std::sin(t.theta) * std::sin(angle);
+    if ((votes >= 0) != (along > 0.0)) t.theta += t.theta > 0.0 ? -3.14159265358979323846 : 3.14159265358979323846;
+  }
+  const double c = std::cos(t.theta);
+  t.x_p = std::fabs(c) > 1e-9 ? t.point_x + t.point_y * std::tan(t.theta) : t.point_x;
+  scan.status = fit->max_residual > config.max_residual ? ScanStatus::jump : ScanStatus::ok;
+}
+
+ContourScan scan_contour(const ImageView& image, const ScanConfig& config) {
+  ContourScan scan;
+  const int n = config.n_lines;
+  if (image.empty() || n < 2 || n > kMaxScanLines || config.line_spacing < 1 || image.width() < 5 ||
+      image.height() < 5) {
+    return scan;
+  }
+  scan.n_lines = n;
+  const double c_x = config.principal.c_x >= 0.0 ? config.principal.c_x : 0.5 * (image.width() - 1);
+  const double c_y = config.principal.c_y >= 0.0 ? config.principal.c_y : 0.5 * (image.height() - 1);
+  Geometry g{};
+  g.u_c = config.frame.u_c >= 0.0 ? config.frame.u_c : c_x;
+  g.v_c = config.frame.v_c >= 0.0 ? config.frame.v_c : static_cast<double>(image.height() / 2);
+  g.ca = std::cos(config.frame.angle);
+  g.sa = std::sin(config.frame.angle);
+  g.half_length = config.half_length;
+  g.rows = config.frame.angle == 0.0 && std::floor(g.v_c) == g.v_c && config.half_length < 0;
+  scan.origin_x_p = g.u_c - c_x;
+  scan.origin_y_p = c_y - g.v_c;
+  scan.frame_angle = config.frame.angle;
+
+  std::array<float, kMaxLineLength> buf{};
+  const double mid = 0.5 * (n - 1);
+  // Visit the centre line first, then alternately one line above and one below.
+  const int centre = n / 2;
+  int found = 0;
+  double sum_b = 0, sum_a = 0, sum_bb = 0, sum_ab = 0;  // running OLS of a(b) for the window
+  for (int step = 0; step < n; ++step) {
+    const int offset = (step + 1) / 2;
+    const int k = step == 0 ? centre : ((step % 2 == 1) ? centre + offset : centre - offset);
+    if (k < 0 || k >= n) continue;
+    ScanPoint& p = scan.points[static_cast<std::size_t>(k)];
+    p.b = (k - mid) * config.line_spacing;
+    const LineSamples s = sample_line(image, g, p.b, buf);
+    if (s.count < 5) {
+      p.status = EdgeStatus::line_too_short;
+      if (step == 0) {
+        scan.status = ScanStatus::no_start_point;
+        return scan;
+      }
+      continue;
+    }
+    int begin = 0, end = s.count;
+    if (found > 0) {
+      // Tracking window around the prediction from the lines found so far (§6.4.3).
+      double a_pred = sum_a / found;
+      const double var_b = sum_bb - sum_b * sum_b / found;
+      if (found >= 2 && var_b > 1e-9) {
+        const double slope = (sum_ab - sum_a * sum_b / found) / var_b;
+        a_pred = sum_a / found + slope * (p.b - sum_b / found);
+      }
+      const double idx = a_pred - s.a0;
+      begin = static_cast<int>(std::floor(idx - config.search_half_width));
+      end = static_cast<int>(std::ceil(idx + config.search_half_width)) + 1;
+      begin = begin < 0 ? 0 : begin;
+      end = end > s.count ? s.count : end;
+      if (end - begin < 1) {
+        p.status = EdgeStatus::no_edge;
+        continue;
+      }
+    }
+    const std::span<const float> line(buf.data(), static_cast<std::size_t>(s.count));
+    const EdgeResult e = locate_edge(line, config.isef, begin, end);
+    p.status = e.status;
+    if (!e.ok()) {
+      if (step == 0) {
+        scan.status = ScanStatus::no_start_point;
+        return scan;
+      }
+      continue;
+    }
+    p.a = s.a0 + e.edge.position;
+    p.strength = e.edge.strength;
+    p.rising = e.edge.rising;
+    p.u = g.u_c + p.a * g.ca - p.b * g.sa;
+    p.v = g.v_c - p.a * g.sa - p.b * g.ca;
+    p.x_p = p.u - c_x;
+    p.y_p = c_y - p.v;
+    ++found;
+    sum_a += p.a;
+    sum_b += p.b;
+    sum_bb += p.b * p.b;
+    sum_ab += p.a * p.b;
+  }
+  fit_tangent(scan, config);
+  return scan;
+}
+
+}  // namespace visforce::vision
