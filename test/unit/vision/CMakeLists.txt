@@ -2,5 +2,6 @@ visforce_unit_test(unit_vision
   SOURCES
     synthetic_image.cpp
     test_image.cpp
+    test_isef.cpp
     test_relative_area.cpp
   DEPENDS visforce_vision)
