@@ -164,6 +164,7 @@ ContourScan scan_contour(const ImageView& image, const ScanConfig& config) {
   scan.frame_angle = config.frame.angle;
 
   std::array<float, kMaxLineLength> buf{};
+  IsefConfig isef = config.isef;
   const double mid = 0.5 * (n - 1);
   // Visit the centre line first, then alternately one line above and one below.
   const int centre = n / 2;
@@ -204,7 +205,7 @@ ContourScan scan_contour(const ImageView& image, const ScanConfig& config) {
       }
     }
     const std::span<const float> line(buf.data(), static_cast<std::size_t>(s.count));
-    const EdgeResult e = locate_edge(line, config.isef, begin, end);
+    const EdgeResult e = locate_edge(line, isef, begin, end);
     p.status = e.status;
     if (!e.ok()) {
       if (step == 0) {
@@ -216,6 +217,7 @@ ContourScan scan_contour(const ImageView& image, const ScanConfig& config) {
     p.a = s.a0 + e.edge.position;
     p.strength = e.edge.strength;
     p.rising = e.edge.rising;
+    if (config.lock_polarity) isef.polarity = p.rising ? EdgePolarity::dark_to_bright : EdgePolarity::bright_to_dark;
     p.u = g.u_c + p.a * g.ca - p.b * g.sa;
     p.v = g.v_c - p.a * g.sa - p.b * g.ca;
     p.x_p = p.u - c_x;

@@ -31,13 +31,16 @@ struct ScanConfig {
   int line_spacing = 2;       ///< pixels between lines; even keeps them on one field (§3.7)
   int search_half_width = 6;  ///< half width of the tracking window (pixels)
   int half_length = -1;       ///< half length of a rotated scan line; negative: to the border
-  double max_residual = 1.5;  ///< a point further than this from the fitted line is a jump (§7.2)
+  double max_residual = 0.5;  ///< a point further than this from the fitted line is a jump (§7.2)
   int min_points = 5;         ///< fewer found points: the scan fails
   bool use_tls = true;        ///< TLS (6.9) or OLS line fit
   /// Resolve θ over the full circle from the edge polarity, so that (cos θ, sin θ) points from
   /// the dark object to the bright environment (used by rotated re-scans, where the contour
   /// may run in any direction). Off: θ in (-π/2, π/2) as in (6.9).
   bool orient_by_polarity = false;
+  /// After the first edge is found, accept only edges of the same polarity on the other lines
+  /// (for `either` searches near other edges, e.g. the re-scan beside a corner).
+  bool lock_polarity = false;
   IsefConfig isef{};
   ScanFrame frame{};
   PrincipalPoint principal{-1.0, -1.0};  ///< negative: the image centre

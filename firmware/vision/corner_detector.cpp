@@ -70,6 +70,7 @@ CornerDetection detect_corner(const ImageView& image, const PlanarLine& previous
     sc.half_length = static_cast<int>(config.rescan_shift);
     sc.isef.polarity = EdgePolarity::either;
     sc.orient_by_polarity = true;
+    sc.lock_polarity = true;
     if (sc.frame.u_c < 0.0 || sc.frame.v_c < 0.0) continue;
     const ContourScan s = scan_contour(image, sc);
     if (!s.ok()) continue;

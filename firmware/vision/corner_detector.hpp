@@ -32,7 +32,7 @@ Result<Vec2> offset_corner(const PlanarLine& coc_before, const PlanarLine& cc_af
 struct CornerConfig {
   ScanConfig scan{};                      ///< the normal scan (§6.4.3)
   double rescan_rotation = 0.785398163397448;  ///< 45° (§7.2, footnote 2)
-  double rescan_shift = 16.0;             ///< pixels from the suspected corner to the new window
+  double rescan_shift = 18.0;             ///< pixels from the suspected corner to the new window
   double min_angle_change = 0.35;         ///< rad (20°): a smaller change is not a corner
 };
 

@@ -2,6 +2,7 @@ visforce_unit_test(unit_vision
   SOURCES
     synthetic_image.cpp
     test_contour.cpp
+    test_corner.cpp
     test_image.cpp
     test_isef.cpp
     test_relative_area.cpp

@@ -1,0 +1,129 @@
+// Corner detection (§7.2) and the corner position (7.2)–(7.4) on a simulated approach: a
+// 64×128 camera at 5.6 px/mm (§7.4) moves along a straight contour towards a corner, one image
+// per 0.5 mm, until the detector reports it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "no_allocation.hpp"
+#include "synthetic_image.hpp"
+#include "vision/corner_detector.hpp"
+
+namespace visforce::vision {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+constexpr double kPxPerMm = 5.6;
+
+TEST(LineIntersection, MatchesTheAnalyticIntersection) {
+  // x = 0 going up (θ = 0) and y = 3 going left (θ = π/2).
+  const auto p = line_intersection({0.0, -5.0, 0.0}, {-2.0, 3.0, kPi / 2});
+  ASSERT_TRUE(p.ok());
+  EXPECT_NEAR(p->x(), 0.0, 1e-12);
+  EXPECT_NEAR(p->y(), 3.0, 1e-12);
+  // General: lines through known points with random angles.
+  const double x0 = 1.7, y0 = -0.4;
+  for (double t1 : {0.1, 1.0, -2.0}) {
+    for (double t2 : {0.7, 2.5, -1.1}) {
+      const PlanarLine a{x0 - 3.0 * std::sin(t1), y0 + 3.0 * std::cos(t1), t1};
+      const PlanarLine b{x0 + 2.0 * std::sin(t2), y0 - 2.0 * std::cos(t2), t2};
+      const auto q = line_intersection(a, b);
+      ASSERT_TRUE(q.ok());
+      EXPECT_NEAR(q->x(), x0, 1e-9);
+      EXPECT_NEAR(q->y(), y0, 1e-9);
+    }
+  }
+  EXPECT_EQ(line_intersection({0, 0, 0.3}, {1, 0, 0.3}).error(), Status::ill_conditioned);
+}
+
+struct Approach {
+  bool detected = false;
+  Vec2 corner_mm = Vec2::Zero();
+  Vec2 offset_corner_mm = Vec2::Zero();
+  double delta_theta = 0.0;
+  int images = 0;
+};
+
+// Contour: x = 0 for y < 0 (object on the left), then a left turn by `turn` rad at (0, 0).
+Approach approach_corner(double turn, double noise, double r_t) {
+  const double heading2 = kPi / 2 + turn;
+  const double cam_x = -0.3;
+  Approach out;
+  PlanarLine previous_abs{0.0, -20.0, 0.0};
+  bool have_previous = false;
+  for (double cam_y = -14.0; cam_y < 4.0; cam_y += 0.5) {
+    ++out.images;
+    auto sdf = [=](double u, double v) {
+      const double x = cam_x + (u - 31.5) / kPxPerMm, y = cam_y + (63.5 - v) / kPxPerMm;
+      const double d1 = x;  // left of the upward line x = 0
+      const double d2 = -((x * -std::sin(heading2)) + (y * std::cos(heading2)));  // left of line 2
+      return std::max(d1, d2) * kPxPerMm;
+    };
+    test::RenderOptions o;
+    o.noise_sigma = noise;
+    o.seed = static_cast<unsigned>(out.images);
+    o.blur_sigma = 0.5;
+    const auto img = test::render(64, 128, sdf, o);
+    const PlanarLine prev_img{(previous_abs.x - cam_x) * kPxPerMm, (previous_abs.y - cam_y) * kPxPerMm, previous_abs.theta};
+    const CornerDetection det = detect_corner(img.view(), prev_img);
+    if (det.status == CornerStatus::straight) {
+      const TangentLine& t = det.normal.tangent;
+      previous_abs = {cam_x + t.point_x / kPxPerMm, cam_y + t.point_y / kPxPerMm, t.theta};
+      have_previous = true;
+      continue;
+    }
+    if (det.status != CornerStatus::corner || !have_previous) continue;
+    out.detected = true;
+    out.delta_theta = det.delta_theta;
+    out.corner_mm = Vec2(cam_x + det.corner.x() / kPxPerMm, cam_y + det.corner.y() / kPxPerMm);
+    // Offset corner (7.1): the previous contour moved by r_t along its normal, with the new line.
+    const TangentLine& t2 = det.rescan.tangent;
+    const PlanarLine after{cam_x + t2.point_x / kPxPerMm, cam_y + t2.point_y / kPxPerMm, t2.theta};
+    const PlanarLine before_offset{previous_abs.x + r_t * std::cos(previous_abs.theta),
+                                   previous_abs.y + r_t * std::sin(previous_abs.theta), previous_abs.theta};
+    out.offset_corner_mm = *offset_corner(before_offset, after);
+    break;
+  }
+  return out;
+}
+
+class CornerAngles : public ::testing::TestWithParam<double> {};
+
+TEST_P(CornerAngles, DetectedAndLocatedWithinHalfAMillimetre) {
+  const double corner_angle = GetParam();  // interior angle of the corner
+  const double turn = kPi - corner_angle * kDeg;
+  const double r_t = 5.0;
+  for (double noise : {0.0, 2.0}) {
+    const Approach a = approach_corner(turn, noise, r_t);
+    ASSERT_TRUE(a.detected) << corner_angle << " noise " << noise;
+    const double err = a.corner_mm.norm();
+    // Analytic offset corner: x = r_t on line 2.
+    const double h2 = kPi / 2 + turn;
+    const Vec2 oc_true(r_t, r_t * std::tan(h2));
+    const double oc_err = (a.offset_corner_mm - oc_true).norm();
+    std::printf("  corner %.0f deg (noise %.0f): detected after %d images, dtheta %.2f deg, position error %.3f mm,"
+                " offset corner error %.3f mm\n",
+                corner_angle, noise, a.images, a.delta_theta / kDeg, err, oc_err);
+    EXPECT_LT(err, 0.5);
+    EXPECT_LT(oc_err, 0.5);
+    EXPECT_NEAR(a.delta_theta, turn, 3.0 * kDeg);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Section7_4, CornerAngles, ::testing::Values(90.0, 60.0, 120.0));
+
+TEST(CornerDetector, StraightContourIsNotACorner) {
+  auto sdf = [](double u, double) { return u - 30.2; };
+  const auto img = test::render(64, 128, sdf);
+  CornerDetection det;
+  EXPECT_NO_ALLOCATION(det = detect_corner(img.view(), PlanarLine{-1.3, 0.0, 0.0}));
+  EXPECT_EQ(det.status, CornerStatus::straight);
+  EXPECT_STREQ(to_string(CornerStatus::corner), "corner");
+  std::vector<std::uint8_t> flat(64 * 128, 200);
+  EXPECT_EQ(detect_corner(ImageView(flat.data(), 64, 128), PlanarLine{}).status, CornerStatus::lost);
+}
+
+}  // namespace
+}  // namespace visforce::vision
