@@ -1,5 +1,6 @@
 #include "vision/camera_model.hpp"
 
+#include <Eigen/SVD>
 #include <cmath>
 
 namespace visforce::vision {
@@ -26,7 +27,15 @@ double depth_from_width(const CameraIntrinsics& cam, double x_w, double w_p) {
 }
 
 Pose camera_pose_from_tsai(const Mat3& R, const Vec3& T) {
-  const Pose H_tsai = make_pose(R, T);                    // (3.26)
+  // Printed calibrations are rounded: use the nearest rotation (polar factor of R).
+  const Eigen::JacobiSVD<Mat3> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 Rn = svd.matrixU() * svd.matrixV().transpose();
+  if (Rn.determinant() < 0.0) {
+    Mat3 D = Mat3::Identity();
+    D(2, 2) = -1.0;
+    Rn = svd.matrixU() * D * svd.matrixV().transpose();
+  }
+  const Pose H_tsai = make_pose(Rn, T);  // (3.26)
   return H_tsai.inverse() * make_pose(rot_x(3.14159265358979323846), Vec3::Zero());  // (3.27)
 }
 

@@ -50,7 +50,8 @@ double depth_from_width(const CameraIntrinsics& cam, double x_w, double w_p);
 
 /// ^ee_cam H from the extrinsic parameters (R, T) of a Tsai-style calibration, which map
 /// end-effector coordinates to Tsai's camera frame (z out of the camera): the inverse of
-/// (3.26), turned by π about x so that z points into the camera. (3.26), (3.27)
+/// (3.26), turned by π about x so that z points into the camera. R is replaced by the nearest
+/// rotation (printed calibrations such as E.3 are rounded). (3.26), (3.27)
 Pose camera_pose_from_tsai(const Mat3& R, const Vec3& T);
 
 }  // namespace visforce::vision

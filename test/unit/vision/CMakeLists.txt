@@ -1,6 +1,8 @@
 visforce_unit_test(unit_vision
   SOURCES
     synthetic_image.cpp
+    test_alignment.cpp
+    test_camera_geometry.cpp
     test_contour.cpp
     test_corner.cpp
     test_image.cpp
