@@ -136,6 +136,7 @@ class NormalEquations {
     return solve_spd<K>(ata_, atb_, rel_tol);
   }
   const Eigen::Matrix<double, K, K>& ata() const { return ata_; }
+  const Row& atb() const { return atb_; }
   int rows() const { return rows_; }
 
  private:

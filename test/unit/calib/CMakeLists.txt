@@ -1,0 +1,3 @@
+visforce_unit_test(unit_calib
+  SOURCES test_hand_eye.cpp
+  DEPENDS visforce_calib)
