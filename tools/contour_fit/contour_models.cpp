@@ -356,6 +356,24 @@ std::optional<Model> model_from_string(const std::string& name) {
   return std::nullopt;
 }
 
+std::vector<Point> extract_row_points(const vision::ImageView& image, const vision::IsefConfig& isef, int row_step,
+                                      int v_begin, int v_end) {
+  std::vector<Point> pts;
+  if (v_end < 0 || v_end > image.height()) v_end = image.height();
+  v_begin = std::max(0, v_begin);
+  row_step = std::max(1, row_step);
+  const double cx = 0.5 * (image.width() - 1), cy = 0.5 * (image.height() - 1);
+  std::vector<float> line(static_cast<std::size_t>(image.width()));
+  for (int v = v_end - 1; v >= v_begin; --v) {
+    if ((v - v_begin) % row_step != 0) continue;
+    for (int u = 0; u < image.width(); ++u) line[static_cast<std::size_t>(u)] = image.at(u, v);
+    const auto e = vision::locate_edge(line, isef);
+    if (!e.ok()) continue;
+    pts.push_back({e.edge.position - cx, cy - v});
+  }
+  return pts;
+}
+
 std::vector<double> polyline_arc_length(const std::vector<Point>& points) {
   std::vector<double> s(points.size(), 0.0);
   for (std::size_t i = 1; i < points.size(); ++i) {

@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "vision/image.hpp"
+#include "vision/isef.hpp"
+
 namespace visforce::contour_fit {
 
 struct Point {
@@ -82,6 +85,12 @@ struct KappaStats {
   double stddev = 0.0;
 };
 KappaStats kappa_stats(const Profile& p);
+
+/// Contour points of an image by ISEF on every `row_step`-th row in [v_begin, v_end) (the
+/// strongest edge of the configured polarity on each row), in image-plane coordinates relative
+/// to the image centre (x right, y up), ordered from the bottom row to the top row.
+std::vector<Point> extract_row_points(const vision::ImageView& image, const vision::IsefConfig& isef, int row_step = 2,
+                                      int v_begin = 0, int v_end = -1);
 
 /// Arc length of the polyline through the points.
 std::vector<double> polyline_arc_length(const std::vector<Point>& points);

@@ -1,0 +1,3 @@
+visforce_unit_test(unit_imageio
+  SOURCES test_pgm.cpp
+  DEPENDS visforce_pgm)
