@@ -6,3 +6,6 @@ visforce_host_executable(visforce
   DEPENDS CLI11::CLI11 visforce_core)
 target_include_directories(visforce PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(visforce PRIVATE VISFORCE_VERSION_STRING="${PROJECT_VERSION}")
+# vision, contour-fit and calib subcommands
+target_link_libraries(visforce PRIVATE visforce_vision visforce_pgm visforce_contour_fit visforce_calib)
+target_compile_definitions(visforce PRIVATE VISFORCE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/tools/scripts")
