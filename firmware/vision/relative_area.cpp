@@ -42,6 +42,18 @@ struct CanonicalView {
   }
 };
 
+// Object pixels (I < threshold) among n pixels spaced `step` bytes apart; the contiguous case
+// is a plain loop the compiler can vectorise.
+std::int32_t count_objects(const std::uint8_t* p, std::ptrdiff_t step, int n, std::uint8_t threshold) {
+  std::int32_t c = 0;
+  if (step == 1) {
+    for (int i = 0; i < n; ++i) c += p[i] < threshold ? 1 : 0;
+  } else {
+    for (int i = 0; i < n; ++i) c += p[i * step] < threshold ? 1 : 0;
+  }
+  return c;
+}
+
 CanonicalView canonical(const ImageView& img, ObjectSide side) {
   const int w = img.width(), h = img.height();
   const std::ptrdiff_t s = img.stride();
@@ -72,9 +84,7 @@ Result<RelativeAreaContour, RelativeAreaError> relative_area_contour(const Image
   std::int32_t top = 0, bottom = 0;
   const int half_j = cv.nj / 2;
   for (int j = 0; j < cv.nj; ++j) {
-    const std::uint8_t* p = cv.origin + j * cv.step_j;
-    std::int32_t row = 0;
-    for (int i = 0; i < cv.ni; ++i) row += p[i * cv.step_i] < thr ? 1 : 0;
+    const std::int32_t row = count_objects(cv.origin + j * cv.step_j, cv.step_i, cv.ni, thr);
     (j < half_j ? top : bottom) += row;
   }
   const std::int32_t n_obj = top + bottom;
@@ -94,10 +104,7 @@ Result<RelativeAreaContour, RelativeAreaError> relative_area_contour(const Image
   int split = static_cast<int>(std::floor(0.5 * cv.ni + x_p));
   split = split < 0 ? 0 : (split > cv.ni ? cv.ni : split);
   std::int32_t left_obj = 0;
-  for (int j = 0; j < cv.nj; ++j) {
-    const std::uint8_t* p = cv.origin + j * cv.step_j;
-    for (int i = 0; i < split; ++i) left_obj += p[i * cv.step_i] < thr ? 1 : 0;
-  }
+  for (int j = 0; j < cv.nj; ++j) left_obj += count_objects(cv.origin + j * cv.step_j, cv.step_i, split, thr);
   r.sxs_ra = -(left_obj - (n_obj - left_obj));
   // (A.27)/(A.28) with SXS_ra (the printed (A.28) writes XS_ra; (3.17) flips the sign of its
   // first sum; see docs/vision.md).
@@ -126,9 +133,8 @@ Result<SignedAreas, RelativeAreaError> signed_areas(const ImageView& image, std:
   std::int32_t q_tl = 0, q_tr = 0, q_bl = 0, q_br = 0;
   for (int v = 0; v < image.height(); ++v) {
     const std::uint8_t* p = image.row(v);
-    std::int32_t l = 0, rr = 0;
-    for (int u = 0; u < hw; ++u) l += p[u] < threshold ? 1 : 0;
-    for (int u = hw; u < image.width(); ++u) rr += p[u] < threshold ? 1 : 0;
+    const std::int32_t l = count_objects(p, 1, hw, threshold);
+    const std::int32_t rr = count_objects(p + hw, 1, image.width() - hw, threshold);
     if (v < hh) {
       q_tl += l;
       q_tr += rr;
