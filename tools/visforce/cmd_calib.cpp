@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hand_eye.hpp"
+#include "number_list.hpp"
 #include "subcommand.hpp"
 
 namespace {
@@ -24,23 +25,8 @@ struct CalibArgs {
 };
 
 visforce::Vec3 parse_vec3(const std::string& text, const char* what) {
-  std::stringstream ss(text);
-  std::string item;
-  visforce::Vec3 v;
-  int k = 0;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || k >= 3) throw UsageError(std::string(what) + ": expected three numbers X,Y,Z");
-    v(k++) = x;
-  }
-  if (k != 3) throw UsageError(std::string(what) + ": expected three numbers X,Y,Z");
-  return v;
+  const auto v = visforce::cli::parse_number_list(text, 3, what);
+  return visforce::Vec3(v[0], v[1], v[2]);
 }
 
 void setup_calib(CLI::App& app) {
@@ -73,15 +59,9 @@ void setup_calib(CLI::App& app) {
     } else {
       throw UsageError("the calibration point is not given: use --point X,Y,Z or a '# point: X,Y,Z' line");
     }
-    std::stringstream cs(a->centre);
-    std::string cx, cy;
-    if (!std::getline(cs, cx, ',') || !std::getline(cs, cy, ',')) throw UsageError("--centre needs C_x,C_y");
-    try {
-      o.c_x0 = std::stod(cx);
-      o.c_y0 = std::stod(cy);
-    } catch (const std::exception&) {
-      throw UsageError("--centre needs two numbers C_x,C_y");
-    }
+    const auto centre = visforce::cli::parse_number_list(a->centre, 2, "--centre C_x,C_y");
+    o.c_x0 = centre[0];
+    o.c_y0 = centre[1];
     if (!(a->mu_p > 0)) throw UsageError("--mu-p must be positive");
     o.mu_p = a->mu_p;
     o.refine_centre = !a->fixed_centre;

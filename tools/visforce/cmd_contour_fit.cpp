@@ -14,6 +14,7 @@
 #include "contour_models.hpp"
 #include "vision/curvature.hpp"
 #include "pgm.hpp"
+#include "number_list.hpp"
 #include "subcommand.hpp"
 
 #ifndef VISFORCE_SCRIPTS_DIR
@@ -33,24 +34,6 @@ struct FitArgs {
   std::string polarity = "rising";
 };
 
-std::vector<double> numbers(const std::string& text, std::size_t count, const char* what) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size()) throw UsageError(std::string(what) + ": '" + item + "' is not a number");
-    v.push_back(x);
-  }
-  if (v.size() != count) throw UsageError(std::string(what) + " needs " + std::to_string(count) + " comma-separated values");
-  return v;
-}
 
 std::vector<contour_fit::Point> read_points(const std::string& path) {
   std::ifstream in(path);
@@ -69,7 +52,7 @@ std::vector<contour_fit::Point> read_points(const std::string& path) {
       continue;
     }
     try {
-      const auto v = numbers(line, 2, "point");
+      const auto v = visforce::cli::parse_number_list(line, 2, "point");
       pts.push_back({v[0], v[1]});
     } catch (const UsageError& e) {
       throw UsageError(path + ": line " + std::to_string(lineno) + ": " + e.what());
@@ -139,7 +122,7 @@ void setup_contour_fit(CLI::App& app) {
       }
       int v0 = 0, v1 = img.height;
       if (!a->rows.empty()) {
-        const auto r = numbers(a->rows, 2, "--rows V0,V1");
+        const auto r = visforce::cli::parse_number_list(a->rows, 2, "--rows V0,V1");
         v0 = static_cast<int>(r[0]);
         v1 = static_cast<int>(r[1]);
         if (v0 < 0 || v1 > img.height || v1 <= v0) throw UsageError("--rows outside the image");
@@ -172,7 +155,7 @@ void setup_contour_fit(CLI::App& app) {
     std::printf("points: %zu\n", pts.size());
     std::printf("compared_indices: %d %d\n", first, last);
     std::vector<double> circle;
-    if (!a->circle.empty()) circle = numbers(a->circle, 3, "--circle CX,CY,R");
+    if (!a->circle.empty()) circle = visforce::cli::parse_number_list(a->circle, 3, "--circle CX,CY,R");
     for (const auto& p : profiles) {
       const char* name = contour_fit::to_string(p.model);
       const auto ks = contour_fit::kappa_stats(p);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pgm.hpp"
+#include "number_list.hpp"
 #include "subcommand.hpp"
 #include "vision/alignment_features.hpp"
 #include "vision/contour_scanner.hpp"
@@ -23,24 +24,6 @@ using visforce::cli::UsageError;
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::vector<double> parse_list(const std::string& text, std::size_t count, const char* what) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size()) throw UsageError(std::string(what) + ": '" + item + "' is not a number");
-    v.push_back(x);
-  }
-  if (v.size() != count) throw UsageError(std::string(what) + " needs " + std::to_string(count) + " comma-separated values");
-  return v;
-}
 
 struct Common {
   std::string path;
@@ -58,7 +41,7 @@ struct Common {
     }
     view = image.view();
     if (!window.empty()) {
-      const auto w = parse_list(window, 4, "--window U0,V0,W,H");
+      const auto w = visforce::cli::parse_number_list(window, 4, "--window U0,V0,W,H");
       const int u0 = static_cast<int>(w[0]), v0 = static_cast<int>(w[1]), ww = static_cast<int>(w[2]), hh = static_cast<int>(w[3]);
       if (ww <= 0 || hh <= 0 || u0 < 0 || v0 < 0 || u0 + ww > image.width || v0 + hh > image.height) {
         throw UsageError("--window " + window + " does not fit the " + std::to_string(image.width) + "x" +
@@ -260,7 +243,7 @@ void setup_vision(CLI::App& app) {
     cfg.scan = cn_opts->config();
     cfg.rescan_shift = *cn_shift;
     cfg.min_angle_change = *cn_min * kPi / 180.0;
-    const auto p = parse_list(*cn_prev, 3, "--previous X,Y,THETA");
+    const auto p = visforce::cli::parse_number_list(*cn_prev, 3, "--previous X,Y,THETA");
     cn->load();
     const auto det = vision::detect_corner(cn->view, vision::PlanarLine{p[0], p[1], p[2]}, cfg);
     print("image", cn->path.c_str());
