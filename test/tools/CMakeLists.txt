@@ -5,3 +5,9 @@ add_test(NAME tools.check_firmware_rules
 set_tests_properties(tools.check_firmware_rules PROPERTIES
   LABELS "unit;tools"
   ENVIRONMENT "VISFORCE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# docs/equations.md is generated from the `// (x.y)` citations; it must match the sources.
+add_test(NAME tools.equation_map_up_to_date
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/scripts/gen_equation_map.py --check
+          --root ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.equation_map_up_to_date PROPERTIES LABELS "unit;tools")
