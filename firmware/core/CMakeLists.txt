@@ -1,4 +1,5 @@
 visforce_firmware_module(visforce_core
   SOURCES
+    butterworth.cpp
     frames.cpp
     status.cpp)

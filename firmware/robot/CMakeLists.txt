@@ -1,2 +1,5 @@
 visforce_firmware_module(visforce_robot
+  SOURCES
+    joint_velocity.cpp
+    kuka361.cpp
   DEPENDS visforce_core)
