@@ -1,2 +1,4 @@
 visforce_firmware_module(visforce_rt
+  SOURCES
+    mailbox.cpp
   DEPENDS visforce_core)

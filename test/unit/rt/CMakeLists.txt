@@ -1,0 +1,5 @@
+find_package(Threads REQUIRED)
+visforce_unit_test(unit_rt
+  SOURCES
+    test_mailboxes.cpp
+  DEPENDS visforce_rt Threads::Threads)
