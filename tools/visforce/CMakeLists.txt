@@ -6,3 +6,7 @@ visforce_host_executable(visforce
   DEPENDS CLI11::CLI11 visforce_core)
 target_include_directories(visforce PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(visforce PRIVATE VISFORCE_VERSION_STRING="${PROJECT_VERSION}")
+target_link_libraries(visforce PRIVATE visforce_robot)
+
+# CLI tests: run the built binary and check its output and exit codes.
+add_subdirectory(tests)
