@@ -2,7 +2,9 @@
 
 #include <cmath>
 
-#include <Eigen/SVD>
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 namespace visforce::robot {
 
@@ -21,7 +23,9 @@ JointVelocityCommand twist_to_joint_velocities(const Mat6& J, const Twist& V,
   JointVelocityCommand out;
   const double L = params.characteristic_length_mm;
   if (!J.allFinite() || !V.allFinite() || !qdot_max.allFinite() || !(qdot_max.minCoeff() > 0.0) ||
-      !(L > 0.0) || !(params.sigma_threshold >= 0.0) || !(params.max_damping >= 0.0)) {
+      !(L > 0.0) || !(params.sigma_threshold > 0.0) || !(params.max_damping > 0.0) ||
+      !std::isfinite(L) || !std::isfinite(params.sigma_threshold) ||
+      !std::isfinite(params.max_damping)) {
     return out;  // invalid_input, q̇ = 0
   }
 
@@ -31,31 +35,40 @@ JointVelocityCommand twist_to_joint_velocities(const Mat6& J, const Twist& V,
   Twist WV = V;
   WV.head<3>() /= L;
 
-  const Eigen::JacobiSVD<Mat6, Eigen::NoQRPreconditioner> svd(
-      WJ, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Vec6& sigma = svd.singularValues();  // descending
-  out.sigma_min = sigma[5];
-  out.manipulability = sigma.prod();
+  // σ_i² are the eigenvalues of M = (WJ)(WJ)ᵀ; only the values are needed, which is about three
+  // times cheaper than an SVD of WJ.
+  const Mat6 M = WJ * WJ.transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat6> eig(M, Eigen::EigenvaluesOnly);
+  const bool converged = eig.info() == Eigen::Success;
+  const Vec6 sigma2 = converged ? Vec6(eig.eigenvalues().cwiseMax(0.0)) : Vec6::Zero();  // ascending
+  out.sigma_min = std::sqrt(sigma2[0]);
+  out.manipulability = std::sqrt(sigma2.prod());
 
   // Damping schedule on σ_min.
-  double lambda2 = 0.0;
   const double eps = params.sigma_threshold;
+  double lambda2 = 0.0;
   if (out.sigma_min < eps) {
     const double r = out.sigma_min / eps;
     lambda2 = (1.0 - r * r) * params.max_damping * params.max_damping;
   }
   out.damping = std::sqrt(lambda2);
-  out.status = out.sigma_min < eps ? JointSolveStatus::near_singular : JointSolveStatus::ok;
 
-  // q̇ = Σ σ_i / (σ_i² + λ²) · v_i · (u_iᵀ W V); an exactly zero σ with λ = 0 (possible only
-  // when ε = 0) contributes nothing.
-  const Vec6 uTv = svd.matrixU().transpose() * WV;
-  Vec6 coeff;
-  for (int i = 0; i < 6; ++i) {
-    const double den = sigma[i] * sigma[i] + lambda2;
-    coeff[i] = den > 0.0 ? sigma[i] / den * uTv[i] : 0.0;
+  JointVec qdot;
+  if (lambda2 == 0.0) {
+    // Well conditioned: the exact solution.
+    qdot = Eigen::PartialPivLU<Mat6>(WJ).solve(WV);
+    out.status = JointSolveStatus::ok;
+  } else {
+    // q̇ = (WJ)ᵀ·(M + λ²I)⁻¹·WV, the minimiser of ‖WJ·q̇ − WV‖² + λ²‖q̇‖²; M + λ²I is
+    // positive definite, so Cholesky applies.
+    Mat6 Md = M;
+    Md.diagonal().array() += lambda2;
+    qdot = WJ.transpose() * Eigen::LLT<Mat6>(Md).solve(WV);
+    out.status = JointSolveStatus::near_singular;
   }
-  JointVec qdot = svd.matrixV() * coeff;
+  if (!qdot.allFinite()) {
+    return JointVelocityCommand{};  // cannot happen for finite input; never command NaN
+  }
 
   // Uniform scaling: the same factor on every joint keeps the direction of J·q̇.
   for (int j = 0; j < kJoints; ++j) {

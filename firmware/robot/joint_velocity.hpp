@@ -20,16 +20,16 @@ struct DlsParameters {
   /// Length L (mm) dividing the translational rows, W = diag(1/L, 1/L, 1/L, 1, 1, 1), so that the
   /// singular values of W·J are dimensionless (1 mm/s at the tip ~ 1/L rad/s).
   double characteristic_length_mm = 500.0;
-  /// ε: damping starts when the smallest singular value σ_min of W·J drops below this.
+  /// ε > 0: damping starts when the smallest singular value σ_min of W·J drops below this.
   double sigma_threshold = 0.04;
-  /// λ_max: damping at σ_min = 0. λ² = (1 − (σ_min/ε)²)·λ_max² for σ_min < ε, else 0.
+  /// λ_max > 0: damping at σ_min = 0. λ² = (1 − (σ_min/ε)²)·λ_max² for σ_min < ε, else 0.
   double max_damping = 0.04;
 };
 
 enum class JointSolveStatus : std::uint8_t {
   ok = 0,         ///< exact solve (J·q̇ equals the commanded twist, up to the scale factor)
   near_singular,  ///< σ_min < ε: damped; J·q̇ approximates the twist, directions near-lost
-  invalid_input,  ///< non-finite Jacobian or twist, or a velocity limit ≤ 0: q̇ = 0
+  invalid_input,  ///< non-finite Jacobian or twist, a velocity limit ≤ 0 or bad parameters: q̇ = 0
 };
 
 const char* to_string(JointSolveStatus s);

@@ -11,3 +11,10 @@ foreach(src IN LISTS benches)
   add_test(NAME timing.${name}.smoke COMMAND ${name} --benchmark_min_time=0.001)
   set_tests_properties(timing.${name}.smoke PROPERTIES LABELS "timing" TIMEOUT 300)
 endforeach()
+
+# Fixed-count driver for callgrind instruction counts of the kinematics kernels (see its header).
+add_executable(callgrind_core callgrind_core.cpp)
+target_compile_options(callgrind_core PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
+target_link_libraries(callgrind_core PRIVATE visforce_robot)
+add_test(NAME timing.callgrind_core.smoke COMMAND callgrind_core solve_damped 10)
+set_tests_properties(timing.callgrind_core.smoke PROPERTIES LABELS "timing" TIMEOUT 60)

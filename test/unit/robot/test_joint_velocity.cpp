@@ -186,6 +186,14 @@ TEST(TwistToJoint, RejectsInvalidInput) {
   p.characteristic_length_mm = 0.0;
   EXPECT_EQ(twist_to_joint_velocities(J, V, JointVec::Ones(), p).status,
             JointSolveStatus::invalid_input);
+  p = DlsParameters{};
+  p.sigma_threshold = 0.0;  // no damping at all would divide by zero at a singularity
+  EXPECT_EQ(twist_to_joint_velocities(J, V, JointVec::Ones(), p).status,
+            JointSolveStatus::invalid_input);
+  p = DlsParameters{};
+  p.max_damping = NAN;
+  EXPECT_EQ(twist_to_joint_velocities(J, V, JointVec::Ones(), p).status,
+            JointSolveStatus::invalid_input);
   EXPECT_STREQ(to_string(JointSolveStatus::near_singular), "near_singular");
   EXPECT_STREQ(to_string(JointSolveStatus::invalid_input), "invalid_input");
   EXPECT_STREQ(to_string(JointSolveStatus::ok), "ok");
