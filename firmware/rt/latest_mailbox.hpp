@@ -68,13 +68,15 @@ class LatestMailbox {
   /// Publishes the writer's slot. Wait-free.
   void publish(TimeUs stamp) {
     Slot& s = slots_[write_index_];
-    s.generation = ++generation_;
+    if (++generation_ == 0) generation_ = 1;  // 0 means "never written": skipped at the wrap
+    s.generation = generation_;
     s.stamp = stamp;
     const std::uint32_t old = state_.exchange(write_index_ | kDirty, std::memory_order_acq_rel);
     write_index_ = old & kIndexMask;
   }
 
-  /// Messages published so far (writer side).
+  /// Generation of the last message published (writer side): the number of messages
+  /// published so far, until it wraps after 2³² − 1.
   std::uint32_t published() const { return generation_; }
 
   // ---- reader side ----
@@ -94,7 +96,9 @@ class LatestMailbox {
     info.age = now - s.stamp;
     info.is_new = s.generation != last_generation_;
     if (info.is_new) {
-      info.lost = s.generation - last_generation_ - 1;  // modulo 2³², wraps correctly
+      // Modulo 2³²; across the wrap the skipped generation 0 is not a lost message.
+      const bool wrapped = last_generation_ != 0 && s.generation < last_generation_;
+      info.lost = s.generation - last_generation_ - 1 - (wrapped ? 1u : 0u);
       last_generation_ = s.generation;
     }
     if (info.age > max_age_us) {
@@ -114,6 +118,11 @@ class LatestMailbox {
     if (info.status != ReadStatus::no_data) out = value();
     return info;
   }
+
+ protected:
+  /// Writer side, before any concurrent use: the generation the next publish() follows (tests
+  /// of the 2³² wrap use it).
+  void set_last_generation(std::uint32_t g) { generation_ = g; }
 
  private:
   static constexpr std::uint32_t kIndexMask = 0x3u;

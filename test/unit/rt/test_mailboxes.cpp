@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <memory>
 #include <thread>
 
 #include "no_allocation.hpp"
@@ -30,6 +32,21 @@ constexpr bool kTsan = false;
 // Messages per stress test: 1 M (4 M over the four tests) natively, half as many under TSAN, which
 // slows every access by an order of magnitude.
 constexpr std::uint32_t kStressMessages = kTsan ? 500'000 : 1'000'000;
+
+// Waiting without hogging a core: spin briefly (fast hand-over when both threads have a core),
+// then sleep. The test machine may have fewer free cores than busy threads; a thread that
+// yields stays runnable and waits behind everyone else, a thread that sleeps is woken promptly.
+class Backoff {
+ public:
+  void pause() {
+    if (++spins_ < 64) return;
+    spins_ = 0;
+    std::this_thread::sleep_for(std::chrono::microseconds(20));
+  }
+
+ private:
+  int spins_ = 0;
+};
 
 struct Payload {
   std::uint64_t seq = 0;
@@ -118,6 +135,33 @@ TEST(LatestMailbox, AReaderPreemptingAWriterMidMessageGetsTheLastCompleteOne) {
   EXPECT_TRUE(consistent(mb.value()));
 }
 
+struct WrapMailbox : LatestMailbox<std::uint32_t> {
+  using LatestMailbox::set_last_generation;
+};
+
+TEST(LatestMailbox, GenerationWrapSkipsZeroAndCountsLostCorrectly) {
+  WrapMailbox a;
+  a.set_last_generation(0xFFFFFFFEu);
+  a.write(1, 0);  // generation 2³² − 1
+  ReadInfo info = a.fetch(0, 10);
+  EXPECT_EQ(info.generation, 0xFFFFFFFFu);
+  a.write(2, 0);  // 0 is skipped: generation 1
+  info = a.fetch(0, 10);
+  EXPECT_EQ(info.status, ReadStatus::new_data);
+  EXPECT_EQ(info.generation, 1u);
+  EXPECT_EQ(info.lost, 0u);
+
+  WrapMailbox b;
+  b.set_last_generation(0xFFFFFFFCu);
+  b.write(1, 0);  // 2³² − 3, seen
+  EXPECT_EQ(b.fetch(0, 10).generation, 0xFFFFFFFDu);
+  for (std::uint32_t v = 2; v <= 5; ++v) b.write(v, 0);  // 2³²−2, 2³²−1, 1, 2
+  info = b.fetch(0, 10);
+  EXPECT_EQ(info.generation, 2u);
+  EXPECT_EQ(info.lost, 3u);
+  EXPECT_EQ(b.value(), 5u);
+}
+
 TEST(LatestMailbox, ReadCopiesAndNothingAllocates) {
   LatestMailbox<Payload> mb;
   Payload out;
@@ -142,10 +186,14 @@ TEST(LatestMailboxStress, NoTornReadsAndEveryMessageIsReadOrCountedLost) {
     for (std::uint32_t s = 1; s <= n; ++s) mb.write(make_payload(s), static_cast<TimeUs>(s));
   });
   std::uint64_t fresh = 0, lost = 0, torn = 0, order = 0;
+  Backoff backoff;
   std::uint32_t last = 0;
   while (last < n) {
     const ReadInfo info = mb.fetch(static_cast<TimeUs>(n) + 1, static_cast<TimeUs>(n) + 1);
-    if (!info.is_new) continue;
+    if (!info.is_new) {
+      backoff.pause();
+      continue;
+    }
     const Payload& p = mb.value();
     if (!consistent(p) || p.seq != info.generation || info.stamp != static_cast<TimeUs>(p.seq)) {
       ++torn;
@@ -223,25 +271,31 @@ TEST(SpscRing, NothingAllocates) {
 
 // ---------------------------------------------------------------- SpscRing, threads
 
-constexpr std::uint32_t kRing = 256;
+constexpr std::uint32_t kRing = 1024;
 using StressRing = SpscRing<Payload, kRing>;
 
 TEST(SpscRingStress, NoLossWhileBelowCapacity) {
   // The producer never has more than the capacity in flight, so push() must never fail and
   // every message must arrive, in order and intact.
-  StressRing ring;
+  auto ring_storage = std::make_unique<StressRing>();  // 150 kB: not on the stack
+  StressRing& ring = *ring_storage;
   const std::uint32_t n = kStressMessages;
   std::atomic<std::uint32_t> failed{0};
   std::thread producer([&] {
     for (std::uint32_t s = 1; s <= n; ++s) {
-      while (ring.size() >= kRing) std::this_thread::yield();
+      Backoff wait;
+      while (ring.size() >= kRing) wait.pause();
       if (!ring.push(make_payload(s), static_cast<TimeUs>(s))) failed.fetch_add(1);
     }
   });
   StressRing::Message m;
   std::uint32_t next = 1, bad = 0;
+  Backoff backoff;
   while (next <= n) {
-    if (!ring.pop(m)) continue;
+    if (!ring.pop(m)) {
+      backoff.pause();
+      continue;
+    }
     if (m.sequence != next || m.value.seq != next || !consistent(m.value)) ++bad;
     ++next;
   }
@@ -254,17 +308,23 @@ TEST(SpscRingStress, NoLossWhileBelowCapacity) {
 }
 
 TEST(SpscRingStress, RetryingProducerDeliversEverything) {
-  StressRing ring;
+  auto ring_storage = std::make_unique<StressRing>();  // 150 kB: not on the stack
+  StressRing& ring = *ring_storage;
   const std::uint32_t n = kStressMessages;
   std::thread producer([&] {
     for (std::uint32_t s = 1; s <= n; ++s) {
-      while (!ring.try_push(make_payload(s), static_cast<TimeUs>(s))) std::this_thread::yield();
+      Backoff wait;
+      while (!ring.try_push(make_payload(s), static_cast<TimeUs>(s))) wait.pause();
     }
   });
   StressRing::Message m;
   std::uint32_t next = 1, bad = 0;
+  Backoff backoff;
   while (next <= n) {
-    if (!ring.pop(m)) continue;
+    if (!ring.pop(m)) {
+      backoff.pause();
+      continue;
+    }
     if (m.sequence != next || m.value.seq != next || !consistent(m.value)) ++bad;
     ++next;
   }
@@ -276,7 +336,8 @@ TEST(SpscRingStress, RetryingProducerDeliversEverything) {
 TEST(SpscRingStress, DropsAboveCapacityAreCountedAndSeenAsGaps) {
   // The producer never waits. It first overfills the ring while the consumer is held back
   // (at least n0 - capacity drops for sure), then both run freely.
-  StressRing ring;
+  auto ring_storage = std::make_unique<StressRing>();  // 150 kB: not on the stack
+  StressRing& ring = *ring_storage;
   const std::uint32_t n = kStressMessages, n0 = 4 * kRing;
   std::atomic<bool> go{false};
   std::thread producer([&] {
@@ -290,6 +351,7 @@ TEST(SpscRingStress, DropsAboveCapacityAreCountedAndSeenAsGaps) {
   while (!go.load(std::memory_order_acquire)) std::this_thread::yield();
   StressRing::Message m;
   std::uint32_t received = 0, bad = 0, last = 0;
+  Backoff backoff;
   bool producer_done = false;
   for (;;) {
     if (ring.pop(m)) {
@@ -305,6 +367,8 @@ TEST(SpscRingStress, DropsAboveCapacityAreCountedAndSeenAsGaps) {
     if (received + ring.dropped() == n) {  // everything pushed is accounted for
       producer.join();
       producer_done = true;
+    } else {
+      backoff.pause();
     }
   }
   EXPECT_EQ(bad, 0u);
