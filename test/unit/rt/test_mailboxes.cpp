@@ -274,6 +274,23 @@ TEST(SpscRing, NothingAllocates) {
 constexpr std::uint32_t kRing = 1024;
 using StressRing = SpscRing<Payload, kRing>;
 
+// Pops n messages, expecting sequences 1..n with matching, intact payloads; returns the number
+// of messages that were not.
+std::uint32_t consume_in_order(StressRing& ring, std::uint32_t n) {
+  StressRing::Message m;
+  std::uint32_t next = 1, bad = 0;
+  Backoff backoff;
+  while (next <= n) {
+    if (!ring.pop(m)) {
+      backoff.pause();
+      continue;
+    }
+    if (m.sequence != next || m.value.seq != next || !consistent(m.value)) ++bad;
+    ++next;
+  }
+  return bad;
+}
+
 TEST(SpscRingStress, NoLossWhileBelowCapacity) {
   // The producer never has more than the capacity in flight, so push() must never fail and
   // every message must arrive, in order and intact.
@@ -288,22 +305,13 @@ TEST(SpscRingStress, NoLossWhileBelowCapacity) {
       if (!ring.push(make_payload(s), static_cast<TimeUs>(s))) failed.fetch_add(1);
     }
   });
-  StressRing::Message m;
-  std::uint32_t next = 1, bad = 0;
-  Backoff backoff;
-  while (next <= n) {
-    if (!ring.pop(m)) {
-      backoff.pause();
-      continue;
-    }
-    if (m.sequence != next || m.value.seq != next || !consistent(m.value)) ++bad;
-    ++next;
-  }
+  const std::uint32_t bad = consume_in_order(ring, n);
   producer.join();
   EXPECT_EQ(failed.load(), 0u);
   EXPECT_EQ(bad, 0u);
   EXPECT_EQ(ring.dropped(), 0u);
   EXPECT_EQ(ring.lost(), 0u);
+  StressRing::Message m;
   EXPECT_FALSE(ring.pop(m));
 }
 
@@ -317,17 +325,7 @@ TEST(SpscRingStress, RetryingProducerDeliversEverything) {
       while (!ring.try_push(make_payload(s), static_cast<TimeUs>(s))) wait.pause();
     }
   });
-  StressRing::Message m;
-  std::uint32_t next = 1, bad = 0;
-  Backoff backoff;
-  while (next <= n) {
-    if (!ring.pop(m)) {
-      backoff.pause();
-      continue;
-    }
-    if (m.sequence != next || m.value.seq != next || !consistent(m.value)) ++bad;
-    ++next;
-  }
+  const std::uint32_t bad = consume_in_order(ring, n);
   producer.join();
   EXPECT_EQ(bad, 0u);
   EXPECT_EQ(ring.dropped(), 0u);
