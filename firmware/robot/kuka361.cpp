@@ -82,7 +82,6 @@ JointVec Kuka361::dh_joints(const JointVec& q) const {
   return q_dh;
 }
 
-// (A.16)-(A.17)
 Pose Kuka361::fk(const JointVec& q) const {
   const auto th = step_trig(trig_, dh_joints(q));
   Frame34 M = Frame34::Identity();
@@ -90,7 +89,6 @@ Pose Kuka361::fk(const JointVec& q) const {
   return to_pose(M);
 }
 
-// (A.16)-(A.17)
 void Kuka361::dh_frames(const JointVec& q, DhFrames& T_abs_i) const {
   const auto th = step_trig(trig_, dh_joints(q));
   Frame34 M = Frame34::Identity();
