@@ -22,7 +22,7 @@ EQ = r"(?:[A-E]|\d{1,2})\.\d{1,2}"
 CITATION = re.compile(rf"\(({EQ})\)(?:\s*[-–/]\s*\(({EQ})\))?")
 COMMENT = re.compile(r"//(.*)$")
 DECL = re.compile(r"^\s*(?:template\s*<.*>\s*)?(?:inline\s+|static\s+|constexpr\s+|virtual\s+)*"
-                  r"(?:[\w:<>,\s\*&]+?)\s+([A-Za-z_]\w*)\s*\(")
+                  r"(?:[\w:<>,\s\*&]+?)\s+(?:[A-Za-z_]\w*::)*([A-Za-z_]\w*)\s*\(")
 
 
 def eq_key(eq: str):
