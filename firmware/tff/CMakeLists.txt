@@ -1,2 +1,10 @@
 visforce_firmware_module(visforce_tff
-  DEPENDS visforce_force)
+  SOURCES
+    text.cpp
+    task_spec.cpp
+    print.cpp
+    task_parser.cpp
+    hybrid_controller.cpp
+    sequencer.cpp
+    loop_analysis.cpp
+  DEPENDS visforce_core)
