@@ -265,7 +265,7 @@ double step_overshoot_pct(const LoopModel& m, double gain, const Polynomial& den
   }
   if (!(y_ss != 0.0) || !std::isfinite(peak)) return kNaN;
   const double os = (peak - y_ss) / std::fabs(y_ss) * 100.0;
-  return os > 0.0 ? os : 0.0;
+  return os > 1e-7 ? os : 0.0;  // below 1e-9 of the step: rounding, not overshoot
 }
 
 double bandwidth(const LoopModel& m, double gain, const Polynomial& den) {

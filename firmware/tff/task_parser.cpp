@@ -592,6 +592,7 @@ void Parser::parse_subtask_block(BlockKind kind, const Title& title, SourcePos h
   s.pos = header;
   parse_body(s, header);
   if (failed_) return;
+  for (int i = 0; i < kAxisCount; ++i) s.dir_pos[i] = dir_pos_[i];
   const Token close = next();  // parse_body stops at '}'
   check_subtask(s, close.pos);
 }

@@ -204,6 +204,7 @@ struct SubtaskSpec {
   Condition abort_if;
   double timeout_s = 0.0;  ///< 0: no timeout
   SourcePos pos;           ///< header position (not compared by ==)
+  SourcePos dir_pos[kAxisCount] = {};  ///< direction lines (line 0: not given; not compared)
 
   const DirectionSpec& direction(Axis a) const { return dir[index(a)]; }
   DirectionSpec& direction(Axis a) { return dir[index(a)]; }
