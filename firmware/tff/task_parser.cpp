@@ -490,8 +490,9 @@ bool Parser::read_title(Title& title) {
     step(c, n);
     if (b != ' ' && b != '\t') last = c.at;
   }
+  // Trailing colons (and the blanks around them) are not part of the title: "1.3:" is "1.3".
   std::size_t end = last;
-  if (end > start.at && byte(end - 1) == ':') {
+  while (end > start.at && byte(end - 1) == ':') {
     --end;
     while (end > start.at && (byte(end - 1) == ' ' || byte(end - 1) == '\t')) --end;
   }
