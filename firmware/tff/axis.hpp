@@ -1,7 +1,7 @@
 #pragma once
 // The six directions of the task frame: three axial (x, y, z: translations, mm, N) and three
 // polar (θx, θy, θz: rotations about those axes, rad, N·mm). The index of an Axis is its row
-// in a Twist or Wrench (A.7), (A.13).
+// in a Twist or Wrench (the book's eqs. A.7 and A.13).
 
 #include <cstdint>
 

@@ -4,34 +4,39 @@
 
 namespace visforce::tff {
 
+// (3.11)
 Result<double> tracking_error_from_forces(double F_t, double F_n, bool cyclic, double min_force) {
   if (!std::isfinite(F_t) || !std::isfinite(F_n)) return Status::invalid_argument;
   if (!(std::fabs(F_n) >= min_force)) return Status::ill_conditioned;
-  const double a = std::atan(-F_t / F_n);  // (3.11)
+  const double a = std::atan(-F_t / F_n);
   return cyclic ? a : -a;
 }
 
+// (3.12)
 Result<double> tracking_error_from_velocities(double v_t, double v_n, bool cyclic,
                                               double min_speed) {
   if (!std::isfinite(v_t) || !std::isfinite(v_n)) return Status::invalid_argument;
   if (!(std::fabs(v_t) >= min_speed)) return Status::ill_conditioned;
-  const double a = std::atan(v_n / v_t);  // (3.12)
+  const double a = std::atan(v_n / v_t);
   return cyclic ? a : -a;
 }
 
+// (4.6)
 Result<double> tracking_error_from_moment(double M_k, double F_n, bool cyclic, double min_force) {
   if (!std::isfinite(M_k) || !std::isfinite(F_n)) return Status::invalid_argument;
   if (!(std::fabs(F_n) >= min_force)) return Status::ill_conditioned;
-  const double d = -M_k / F_n;  // (4.6)
+  const double d = -M_k / F_n;
   return cyclic ? d : -d;
 }
 
+// (3.4)
 double tangent_feedforward(double v_tangent, double contour_angle) {
-  return v_tangent * std::tan(contour_angle);  // (3.4)
+  return v_tangent * std::tan(contour_angle);
 }
 
+// (3.8)
 double curvature_feedforward(double v_tangent, double curvature) {
-  return curvature * v_tangent;  // (3.8)
+  return curvature * v_tangent;
 }
 
 namespace {
@@ -64,6 +69,7 @@ double force_term(const ForceTerm& t, double measured, DirectionRecord& rec) {
   return t.gain * t.compliance * rec.force_error;  // Table 3.1
 }
 
+// (6.7)
 double tracking_term(Axis a, const TrackingTerm& t, const TaskInputs& in, DirectionRecord& rec) {
   Result<double> delta = Status::invalid_argument;
   const int n = index(t.normal);
@@ -77,7 +83,7 @@ double tracking_term(Axis a, const TrackingTerm& t, const TaskInputs& in, Direct
                                              t.min_speed);
     }
   } else {
-    // (4.6): the moment about the remaining axis over the normal force.
+    // The moment about the remaining axis over the normal force.
     const bool cyclic = is_cyclic(t.tangent, t.normal, a);
     delta = tracking_error_from_moment(in.W_tf[index(polar_of(t.tangent))], in.W_tf[n], cyclic,
                                        t.min_force);
@@ -88,11 +94,12 @@ double tracking_term(Axis a, const TrackingTerm& t, const TaskInputs& in, Direct
     return 0.0;
   }
   rec.tracking_error = delta.value();
-  return t.gain * rec.tracking_error;  // Table 3.1, (6.7)
+  return t.gain * rec.tracking_error;
 }
 
 }  // namespace
 
+// (4.1)-(4.5), (4.7)
 ControllerOutput compute_command(const SubtaskSpec& s, const TaskInputs& in,
                                  const ControllerSettings& settings) {
   ControllerOutput out;
@@ -109,7 +116,7 @@ ControllerOutput compute_command(const SubtaskSpec& s, const TaskInputs& in,
       case ControlType::force:
         rec.force_term = force_term(d.force, in.W_tf[i], rec);
         if (d.shared_vision) {
-          rec.vision_term = vision_term(d.vision, in.feature[i], settings, rec);  // (4.1), (4.2)
+          rec.vision_term = vision_term(d.vision, in.feature[i], settings, rec);  // a1/p1
         }
         break;
       case ControlType::vision:
@@ -120,7 +127,7 @@ ControllerOutput compute_command(const SubtaskSpec& s, const TaskInputs& in,
         break;
     }
     if (d.feedforward) {
-      // (4.3)-(4.5), (4.7): the feedforward signal is added to the feedback terms.
+      // a2/p2, a3/p3, vs+ff, v+ff: the feedforward signal adds to the feedback terms.
       const double ff = in.feedforward[i];
       if (!in.feedforward_valid[i]) {
         rec.flags |= kFeedforwardInvalid;

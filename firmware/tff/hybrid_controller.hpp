@@ -26,8 +26,8 @@ struct FeatureInput {
 struct TaskInputs {
   Wrench W_tf = Wrench::Zero();        ///< measured contact wrench in tf, filtered (N, N·mm)
   FeatureInput feature[kAxisCount];    ///< per direction
-  Twist V_tf_cmd_prev = Twist::Zero(); ///< commanded twist of the previous cycle (3.12)
-  Vec6 feedforward = Vec6::Zero();     ///< per direction (mm/s, rad/s), e.g. (3.4), (3.8)
+  Twist V_tf_cmd_prev = Twist::Zero(); ///< commanded twist of the previous cycle, for eq. 3.12
+  Vec6 feedforward = Vec6::Zero();     ///< per direction (mm/s, rad/s), e.g. eqs. 3.4, 3.8
   bool feedforward_valid[kAxisCount] = {};
   double path_length_mm = 0.0;         ///< cumulative path length of the tf origin (monotonic)
 };
@@ -43,7 +43,7 @@ enum DirectionFlag : std::uint8_t {
   kFeatureInvalid = 1u << 0,      ///< vision term needed, feature not valid: term = 0
   kFeatureStale = 1u << 1,        ///< vision term needed, feature too old: term = 0
   kFeedforwardInvalid = 1u << 2,  ///< feedforward requested but not valid: term = 0
-  kTrackingIllConditioned = 1u << 3, ///< (3.11)/(3.12)/(4.6) below its minimum: Δ = 0
+  kTrackingIllConditioned = 1u << 3, ///< identification below its minimum: Δ = 0
   kInputNotFinite = 1u << 4,      ///< a needed input was NaN/inf: that term = 0
 };
 
@@ -75,7 +75,7 @@ ControllerOutput compute_command(const SubtaskSpec& s, const TaskInputs& in,
                                  const ControllerSettings& settings = {});
 
 // ---- tracking error identification (§3.5, §4.4) ----
-// `cyclic` is true when (tangent, normal, polar axis) — for (4.6): (moment axis, normal,
+// `cyclic` is true when (tangent, normal, polar axis) — for eq. 4.6: (moment axis, normal,
 // tracking axis) — is a right-handed order such as (x, y, z); the book's cases are cyclic.
 // The minimum guards the division: below it the result is Status::ill_conditioned.
 

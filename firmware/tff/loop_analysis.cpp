@@ -162,6 +162,7 @@ Result<Butterworth2> butterworth2_lowpass(double cutoff_hz, double sample_hz) {
   return f;
 }
 
+// (3.9), (3.10)
 Result<LoopModel, LoopError> vision_loop_model(const VisionLoopParams& p) {
   if (!(p.rate_hz > 0.0) || !std::isfinite(p.rate_hz) || p.delay_samples < 0 ||
       p.delay_samples > kMaxLoopDelay) {
@@ -169,13 +170,14 @@ Result<LoopModel, LoopError> vision_loop_model(const VisionLoopParams& p) {
   }
   LoopModel m;
   m.sample_period_s = 1.0 / p.rate_hz;
-  m.ng = monomial(0, m.sample_period_s);  // (3.9): T / (z - 1)
+  m.ng = monomial(0, m.sample_period_s);  // T / (z - 1)
   m.dg = linear(-1.0, 1.0);
-  m.nh = monomial(0, 1.0);  // (3.10): z^-d
+  m.nh = monomial(0, 1.0);  // z^-d
   m.dh = monomial(p.delay_samples, 1.0);
   return m;
 }
 
+// (3.9)
 Result<LoopModel, LoopError> force_loop_model(const ForceLoopParams& p) {
   if (!(p.rate_hz > 0.0) || !std::isfinite(p.rate_hz) || p.delay_samples < 0 ||
       p.delay_samples > kMaxLoopDelay) {

@@ -1,7 +1,7 @@
 #pragma once
 // Analysis of the one-dimensional discrete control loops of §3.3 (Fig. 3.13 vision, Fig. 3.15
-// force): the robot is an integrator behind a zero-order hold, R(z) = T/(z − 1) (3.9), in the
-// forward path; the feedback path holds the sensor: a pure delay z^-d (3.10) for vision, a
+// force): the robot is an integrator behind a zero-order hold, R(z) = T/(z − 1) (eq. 3.9), in the
+// forward path; the feedback path holds the sensor: a pure delay z^-d (eq. 3.10) for vision, a
 // delay and a 2nd-order Butterworth low-pass for force. The loop output is the robot position
 // (vision) or the contact force k·x (force; K^f·k_inv·k = K^f, compliance matched), i.e. the
 // signal before the feedback path.
@@ -51,7 +51,7 @@ struct LoopModel {
 struct VisionLoopParams {
   double gain = 1.0;       ///< K^vs (1/s)
   double rate_hz = 25.0;   ///< video rate (T^vs = 40 ms)
-  int delay_samples = 2;   ///< (3.10)
+  int delay_samples = 2;   ///< z^-2 of eq. 3.10
 };
 
 struct ForceLoopParams {
@@ -82,7 +82,9 @@ struct LoopAnalysis {
   std::complex<double> poles[kMaxLoopOrder] = {};  ///< by decreasing magnitude
 };
 
+/// (3.9), (3.10)
 Result<LoopModel, LoopError> vision_loop_model(const VisionLoopParams& p);
+/// (3.9) with the filter and delay of Fig. 3.15 in the feedback path
 Result<LoopModel, LoopError> force_loop_model(const ForceLoopParams& p);
 
 /// Closed-loop characteristic polynomial dg·dh + K·ng·nh.

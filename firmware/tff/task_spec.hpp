@@ -28,8 +28,8 @@ inline constexpr double kDefaultVisionGain = 3.0;      ///< K^vs (1/s): §3.3.1,
 inline constexpr double kDefaultTrackingGain = 2.0;    ///< K^tr (1/s): not given by the book
 inline constexpr double kDefaultAxialCompliance = 0.09;   ///< mm/N (force probe of §6.5.1)
 inline constexpr double kDefaultPolarCompliance = 2.5e-7; ///< rad/(N·mm): 0.09 mm/N at 600 mm
-inline constexpr double kDefaultTrackingMinSpeed = 5.0;   ///< mm/s: below, (3.12) is not used
-inline constexpr double kDefaultTrackingMinForce = 2.0;   ///< N: below, (3.11)/(4.6) not used
+inline constexpr double kDefaultTrackingMinSpeed = 5.0;   ///< mm/s: below, eq. 3.12 is not used
+inline constexpr double kDefaultTrackingMinForce = 2.0;   ///< N: below, eqs. 3.11/4.6 not used
 
 template <std::size_t N>
 struct FixedString {
@@ -69,9 +69,9 @@ enum class VisionFeature : std::uint8_t {
 };
 
 enum class TrackingSource : std::uint8_t {
-  forces,      ///< polar: Δθ from the contact force direction (3.11)
-  velocities,  ///< polar: Δθ from the commanded velocities (3.12)
-  moment,      ///< axial: Δ from a moment over a force (4.6)
+  forces,      ///< polar: Δθ from the contact force direction, eq. 3.11
+  velocities,  ///< polar: Δθ from the commanded velocities, eq. 3.12
+  moment,      ///< axial: Δ from a moment over a force, eq. 4.6
 };
 const char* to_string(TrackingSource s);
 
@@ -92,22 +92,22 @@ struct VisionTerm {
   bool operator==(const VisionTerm&) const = default;
 };
 
-/// Tracking term, Table 3.1 / (6.7): K · Δ, with Δ identified per `source`.
+/// Tracking term, Table 3.1 and eq. 6.7: K · Δ, with Δ identified per `source`.
 struct TrackingTerm {
   TrackingSource source = TrackingSource::velocities;
   double gain = 0.0;                                  ///< K^tr (1/s)
-  double min_speed = kDefaultTrackingMinSpeed;        ///< (3.12): |v_tangent| needed (mm/s)
-  double min_force = kDefaultTrackingMinForce;        ///< (3.11), (4.6): |F_normal| needed (N)
+  double min_speed = kDefaultTrackingMinSpeed;        ///< eq. 3.12: |v_tangent| needed (mm/s)
+  double min_force = kDefaultTrackingMinForce;        ///< eqs. 3.11, 4.6: |F_normal| needed (N)
   /// Resolved by validate(): the force-controlled axial axis normal to the contact, and the
-  /// remaining axial axis (the tangent for polar tracking, the moment axis for (4.6)).
+  /// remaining axial axis (the tangent for polar tracking, the moment axis for eq. 4.6).
   Axis normal = Axis::x;
   Axis tangent = Axis::x;
   bool operator==(const TrackingTerm&) const = default;
 };
 
 /// One task frame direction. `type` selects the primary law; a force direction may also carry
-/// a vision term (shared control a1/p1, (4.1)/(4.2)); any direction may add the feedforward
-/// input (a2/p2 (4.3)/(4.4), a3/p3 (4.5)/(4.7), vision with feedforward, velocity with
+/// a vision term (shared control a1/p1 of §4.4); any direction may add the feedforward
+/// input (a2/p2, a3/p3, vision with feedforward, velocity with
 /// feedforward).
 struct DirectionSpec {
   ControlType type = ControlType::velocity;
