@@ -133,8 +133,9 @@ class Parser {
   }
   Token lex_unit();
 
-  bool is_word(const Token& t, const char* kw) const;
-  bool is_word_nocase(const Token& t, const char* kw) const;
+  bool word_equals(const Token& t, const char* kw, bool fold_case) const;
+  bool is_word(const Token& t, const char* kw) const { return word_equals(t, kw, false); }
+  bool is_word_nocase(const Token& t, const char* kw) const { return word_equals(t, kw, true); }
   bool is_sym(const Token& t, Sym s) const { return t.kind == Tok::symbol && t.sym == s; }
   bool axis_of(const Token& t, Axis& a) const;
   bool comparator_of(const Token& t, Comparator& c) const;
@@ -144,6 +145,11 @@ class Parser {
   TextSink& fail_at(const Token& t, ParseErrorCode code) { return fail(t.pos, code); }
   void describe(TextSink& m, const Token& t) const;
   void quote(TextSink& m, std::size_t begin, std::size_t size) const;
+  /// Reports "expected <what>, found <t>" at t (code expected_token, or unexpected_end at the
+  /// end of the input); returns false.
+  bool expected(const Token& t, const char* what);
+  /// "expected '<quoted>' <what>, found <t>" (either part may be null); returns false.
+  bool report_expected(const Token& t, ParseErrorCode code, const char* quoted, const char* what);
   bool expect_word(const char* kw, const char* context);
   bool expect_sym(Sym s, const char* spelled, const char* context);
   /// Reports a keyword in the wrong case; returns true if it was one of `kws`.
@@ -161,6 +167,9 @@ class Parser {
   enum class Term : std::uint8_t { velocity, force, vision, tracking };
   bool parse_term(Axis a, DirectionSpec& d, Term& term);
   bool parse_quantity(const UnitSet& units, double& value, const char* after_what);
+  /// After "feature": ("distance" | "angle") and an optional "in camera frame"; checks that
+  /// the kind fits the axis.
+  bool parse_feature(Axis a, VisionFeature& feature, bool& in_camera_frame);
   bool parse_positive(const UnitSet& units, double& value, const char* what);
   void parse_condition(Condition& c, const char* clause);
   bool parse_subject(Comparison& cmp);
@@ -287,22 +296,13 @@ Token Parser::lex_unit() {
   return t;
 }
 
-bool Parser::is_word(const Token& t, const char* kw) const {
+bool Parser::word_equals(const Token& t, const char* kw, bool fold_case) const {
   if (t.kind != Tok::word) return false;
   const std::size_t n = cstr_len(kw);
   if (n != t.size) return false;
   for (std::size_t i = 0; i < n; ++i) {
-    if (text_[t.begin + i] != kw[i]) return false;
-  }
-  return true;
-}
-
-bool Parser::is_word_nocase(const Token& t, const char* kw) const {
-  if (t.kind != Tok::word) return false;
-  const std::size_t n = cstr_len(kw);
-  if (n != t.size) return false;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (lower(text_[t.begin + i]) != lower(kw[i])) return false;
+    const char c = text_[t.begin + i];
+    if (fold_case ? lower(c) != lower(kw[i]) : c != kw[i]) return false;
   }
   return true;
 }
@@ -385,45 +385,49 @@ void Parser::describe(TextSink& m, const Token& t) const {
   }
 }
 
-bool Parser::expect_word(const char* kw, const char* context) {
-  Token t = peek();
-  if (is_word(t, kw)) {
-    next();
-    return true;
-  }
-  ParseErrorCode code =
-      is_word_nocase(t, kw) ? ParseErrorCode::wrong_keyword_case : ParseErrorCode::expected_token;
+bool Parser::report_expected(const Token& t, ParseErrorCode code, const char* quoted,
+                             const char* what) {
   TextSink& m = fail_at(t, code);
-  m.put("expected '");
-  m.put(kw);
-  m.put("'");
-  if (context) {
-    m.put(' ');
-    m.put(context);
+  m.put("expected ");
+  if (quoted) {
+    m.put('\'');
+    m.put(quoted);
+    m.put('\'');
+    if (what) m.put(' ');
   }
+  if (what) m.put(what);
   m.put(", found ");
   describe(m, t);
   return false;
 }
 
+bool Parser::expected(const Token& t, const char* what) {
+  return report_expected(
+      t, t.kind == Tok::end ? ParseErrorCode::unexpected_end : ParseErrorCode::expected_token,
+      nullptr, what);
+}
+
+bool Parser::expect_word(const char* kw, const char* context) {
+  const Token t = peek();
+  if (is_word(t, kw)) {
+    next();
+    return true;
+  }
+  return report_expected(t,
+                         is_word_nocase(t, kw) ? ParseErrorCode::wrong_keyword_case
+                                               : ParseErrorCode::expected_token,
+                         kw, context);
+}
+
 bool Parser::expect_sym(Sym s, const char* spelled, const char* context) {
-  Token t = peek();
+  const Token t = peek();
   if (is_sym(t, s)) {
     next();
     return true;
   }
-  TextSink& m = fail_at(t, t.kind == Tok::end ? ParseErrorCode::unexpected_end
-                                              : ParseErrorCode::expected_token);
-  m.put("expected '");
-  m.put(spelled);
-  m.put("'");
-  if (context) {
-    m.put(' ');
-    m.put(context);
-  }
-  m.put(", found ");
-  describe(m, t);
-  return false;
+  return report_expected(
+      t, t.kind == Tok::end ? ParseErrorCode::unexpected_end : ParseErrorCode::expected_token,
+      spelled, context);
 }
 
 bool Parser::wrong_case(const Token& t, const char* const* kws, int n) {
@@ -562,10 +566,13 @@ void Parser::parse_top_block() {
         m.put("a TASK cannot contain another TASK (only SUBTASK blocks)");
         return;
       }
-      TextSink& m = fail_at(t, t.kind == Tok::end ? ParseErrorCode::unexpected_end
-                                                  : ParseErrorCode::bad_nesting);
-      m.put("expected SUBTASK or '}' in a TASK that holds SUBTASK blocks, found ");
-      describe(m, t);
+      if (t.kind != Tok::end) {
+        TextSink& m = fail_at(t, ParseErrorCode::bad_nesting);
+        m.put("expected SUBTASK or '}' in a TASK that holds SUBTASK blocks, found ");
+        describe(m, t);
+      } else {
+        expected(t, "SUBTASK or '}'");
+      }
       return;
     }
     if (failed_) return;
@@ -687,10 +694,7 @@ void Parser::parse_relation(SubtaskSpec& s) {
   } else {
     static const char* const kRel[] = {"fixed", "variable"};
     if (wrong_case(r, kRel, 2)) return;
-    TextSink& m = fail_at(r, ParseErrorCode::expected_token);
-    m.put("expected 'fixed', 'variable' or 'variable - visual servoing' after 'task frame:', "
-          "found ");
-    describe(m, r);
+    expected(r, "'fixed', 'variable' or 'variable - visual servoing' after 'task frame:'");
     return;
   }
   if (seen_relation_) {
@@ -707,9 +711,7 @@ void Parser::parse_skill(SubtaskSpec& s) {
   if (!expect_sym(Sym::colon, ":", "after 'skill'")) return;
   Token name = next();
   if (name.kind != Tok::word) {
-    TextSink& m = fail_at(name, ParseErrorCode::expected_token);
-    m.put("expected a skill name (letters, digits, '_') after 'skill:', found ");
-    describe(m, name);
+    expected(name, "a skill name (letters, digits, '_') after 'skill:'");
     return;
   }
   if (byte(name.begin) >= 0x80) {  // a word starting with θ
@@ -803,6 +805,32 @@ bool Parser::parse_positive(const UnitSet& units, double& value, const char* wha
   return true;
 }
 
+bool Parser::parse_feature(Axis a, VisionFeature& feature, bool& in_camera_frame) {
+  const Token kind = next();
+  if (is_word(kind, "distance")) {
+    feature = VisionFeature::distance;
+  } else if (is_word(kind, "angle")) {
+    feature = VisionFeature::angle;
+  } else {
+    return expected(kind, "'distance' or 'angle' after 'feature'");
+  }
+  const bool angle = feature == VisionFeature::angle;
+  if (angle != is_polar(a)) {
+    TextSink& m = fail_at(kind, ParseErrorCode::axis_mismatch);
+    m.put(angle ? "'feature angle' needs a polar direction (θx, θy, θz), not "
+                : "'feature distance' needs an axial direction (x, y, z), not ");
+    m.put(to_string(a));
+    return false;
+  }
+  if (is_word(peek(), "in")) {
+    next();
+    if (!expect_word("camera", "after 'in'")) return false;
+    if (!expect_word("frame", "after 'in camera'")) return false;
+    in_camera_frame = true;
+  }
+  return true;
+}
+
 bool Parser::parse_term(Axis a, DirectionSpec& d, Term& term) {
   const bool polar = is_polar(a);
   Token k = next();
@@ -822,31 +850,8 @@ bool Parser::parse_term(Axis a, DirectionSpec& d, Term& term) {
   }
   if (is_word(k, "feature")) {
     term = Term::vision;
-    Token kind = next();
-    if (is_word(kind, "distance")) {
-      d.vision.feature = VisionFeature::distance;
-    } else if (is_word(kind, "angle")) {
-      d.vision.feature = VisionFeature::angle;
-    } else {
-      TextSink& m = fail_at(kind, ParseErrorCode::expected_token);
-      m.put("expected 'distance' or 'angle' after 'feature', found ");
-      describe(m, kind);
-      return false;
-    }
+    if (!parse_feature(a, d.vision.feature, d.vision.in_camera_frame)) return false;
     const bool angle = d.vision.feature == VisionFeature::angle;
-    if (angle != polar) {
-      TextSink& m = fail_at(kind, ParseErrorCode::axis_mismatch);
-      m.put(angle ? "'feature angle' needs a polar direction (θx, θy, θz), not "
-                  : "'feature distance' needs an axial direction (x, y, z), not ");
-      m.put(to_string(a));
-      return false;
-    }
-    if (is_word(peek(), "in")) {
-      next();
-      if (!expect_word("camera", "after 'in'")) return false;
-      if (!expect_word("frame", "after 'in camera'")) return false;
-      d.vision.in_camera_frame = true;
-    }
     d.vision.gain = kDefaultVisionGain;
     return parse_quantity(angle ? units_of(kAngle, "a feature angle")
                                 : units_of(kDistance, "a feature distance"),
@@ -863,10 +868,7 @@ bool Parser::parse_term(Axis a, DirectionSpec& d, Term& term) {
     } else if (is_word(src, "moment")) {
       d.tracking.source = TrackingSource::moment;
     } else {
-      TextSink& m = fail_at(src, ParseErrorCode::expected_token);
-      m.put("expected 'velocities', 'forces' or 'moment' after 'track on', found ");
-      describe(m, src);
-      return false;
+      return expected(src, "'velocities', 'forces' or 'moment' after 'track on'");
     }
     const bool needs_polar = d.tracking.source != TrackingSource::moment;
     if (needs_polar != polar) {
@@ -957,9 +959,7 @@ void Parser::parse_direction(SubtaskSpec& s) {
       Token what = next();
       const bool speed = is_word(what, "speed");
       if (!speed && !is_word(what, "force")) {
-        TextSink& e = fail_at(what, ParseErrorCode::expected_token);
-        e.put("expected 'speed' or 'force' after 'min', found ");
-        describe(e, what);
+        expected(what, "'speed' or 'force' after 'min'");
         return;
       }
       const bool wants_speed = d.tracking.source == TrackingSource::velocities;
@@ -1045,31 +1045,9 @@ bool Parser::parse_subject(Comparison& cmp) {
       return true;
     }
     if (is_word(what, "feature")) {
-      Token kind = next();
-      if (is_word(kind, "distance")) {
-        cmp.subject = Subject::feature_distance;
-      } else if (is_word(kind, "angle")) {
-        cmp.subject = Subject::feature_angle;
-      } else {
-        TextSink& m = fail_at(kind, ParseErrorCode::expected_token);
-        m.put("expected 'distance' or 'angle' after 'feature', found ");
-        describe(m, kind);
-        return false;
-      }
-      const bool angle = cmp.subject == Subject::feature_angle;
-      if (angle != is_polar(a)) {
-        TextSink& m = fail_at(kind, ParseErrorCode::axis_mismatch);
-        m.put(angle ? "'feature angle' belongs to a polar direction (θx, θy, θz), not "
-                    : "'feature distance' belongs to an axial direction (x, y, z), not ");
-        m.put(to_string(a));
-        return false;
-      }
-      if (is_word(peek(), "in")) {
-        next();
-        if (!expect_word("camera", "after 'in'")) return false;
-        if (!expect_word("frame", "after 'in camera'")) return false;
-        cmp.in_camera_frame = true;
-      }
+      VisionFeature f = VisionFeature::distance;
+      if (!parse_feature(a, f, cmp.in_camera_frame)) return false;
+      cmp.subject = f == VisionFeature::angle ? Subject::feature_angle : Subject::feature_distance;
       return true;
     }
     TextSink& m = fail_at(what, ParseErrorCode::expected_token);
@@ -1093,12 +1071,8 @@ bool Parser::parse_subject(Comparison& cmp) {
   }
   static const char* const kSubjects[] = {"relative", "time", "elapsed"};
   if (wrong_case(t, kSubjects, 3)) return false;
-  TextSink& m = fail_at(t, t.kind == Tok::end ? ParseErrorCode::unexpected_end
-                                              : ParseErrorCode::expected_token);
-  m.put("expected a condition (e.g. 'y force > 15 N', 'θz feature angle < 0.1 rad', "
-        "'relative distance > 250 mm', 'time > 5 s'), found ");
-  describe(m, t);
-  return false;
+  return expected(t, "a condition (e.g. 'y force > 15 N', 'θz feature angle < 0.1 rad', "
+                     "'relative distance > 250 mm', 'time > 5 s')");
 }
 
 void Parser::parse_condition(Condition& c, const char* clause) {

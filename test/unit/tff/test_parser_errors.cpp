@@ -123,7 +123,7 @@ std::vector<Bad> bad_programs() {
       {"until_implied_first", H + "until > 15 N }", E::expected_token, 3, 7,
        "expected a condition"},
       {"until_feature_on_wrong_axis", H + "until θz feature distance < 1 mm }",
-       E::axis_mismatch, 3, 18, "'feature distance' belongs to an axial direction"},
+       E::axis_mismatch, 3, 18, "'feature distance' needs an axial direction"},
       {"until_dangling_and", H + "until y force > 15 N and }", E::expected_token, 3, 26,
        "expected a condition"},
       {"until_capital_and", H + "until y force > 15 N AND < 20 N }", E::wrong_keyword_case, 3,

@@ -101,43 +101,37 @@ SubtaskSpec subtask_1_8() {
   return s;
 }
 
-SubtaskSpec task_5b() {
+// Tasks 5b and 6a (§4.5.2) share their shape: x velocity, y and θz vision, z force, θx and θy
+// zero torque, until 250 mm travelled.
+SubtaskSpec edge_or_path_following(const char* name, TaskFrameRelation rel, double vx,
+                                   bool in_camera_frame, double fz, bool thz_feedforward) {
   SubtaskSpec s;
   s.kind = BlockKind::task;
-  s.title = title("5b - 3D blade polishing \u2013 edge following");
-  s.relation = TaskFrameRelation::fixed;
-  s.direction(Axis::x) = velocity_direction(10);
+  s.title = title(name);
+  s.relation = rel;
+  s.direction(Axis::x) = velocity_direction(vx);
   s.direction(Axis::y).type = ControlType::vision;
-  s.direction(Axis::y).vision = {VisionFeature::distance, true, 0.0, 3.0};
+  s.direction(Axis::y).vision = {VisionFeature::distance, in_camera_frame, 0.0, 3.0};
   s.direction(Axis::z).type = ControlType::force;
-  s.direction(Axis::z).force = {-15.0, 4.0, 0.09};
+  s.direction(Axis::z).force = {fz, 4.0, 0.09};
   s.direction(Axis::thx).type = ControlType::force;
   s.direction(Axis::thx).force = {0.0, 4.0, 2.5e-7};
   s.direction(Axis::thy) = s.direction(Axis::thx);
   s.direction(Axis::thz).type = ControlType::vision;
-  s.direction(Axis::thz).vision = {VisionFeature::angle, true, 0.0, 3.0};
+  s.direction(Axis::thz).feedforward = thz_feedforward;
+  s.direction(Axis::thz).vision = {VisionFeature::angle, in_camera_frame, 0.0, 3.0};
   s.until = condition({cmp(Subject::relative_distance, Axis::x, Comparator::greater, 250.0)});
   return s;
 }
 
+SubtaskSpec task_5b() {
+  return edge_or_path_following("5b - 3D blade polishing \u2013 edge following",
+                                TaskFrameRelation::fixed, 10, true, -15.0, false);
+}
+
 SubtaskSpec task_6a() {
-  SubtaskSpec s;
-  s.kind = BlockKind::task;
-  s.title = title("6a - 3D path on surface following");
-  s.relation = TaskFrameRelation::variable;
-  s.direction(Axis::x) = velocity_direction(20);
-  s.direction(Axis::y).type = ControlType::vision;
-  s.direction(Axis::y).vision = {VisionFeature::distance, false, 0.0, 3.0};
-  s.direction(Axis::z).type = ControlType::force;
-  s.direction(Axis::z).force = {-10.0, 4.0, 0.09};
-  s.direction(Axis::thx).type = ControlType::force;
-  s.direction(Axis::thx).force = {0.0, 4.0, 2.5e-7};
-  s.direction(Axis::thy) = s.direction(Axis::thx);
-  s.direction(Axis::thz).type = ControlType::vision;
-  s.direction(Axis::thz).feedforward = true;
-  s.direction(Axis::thz).vision = {VisionFeature::angle, false, 0.0, 3.0};
-  s.until = condition({cmp(Subject::relative_distance, Axis::x, Comparator::greater, 250.0)});
-  return s;
+  return edge_or_path_following("6a - 3D path on surface following", TaskFrameRelation::variable,
+                                20, false, -10.0, true);
 }
 
 SubtaskSpec planar_contour_following() {
