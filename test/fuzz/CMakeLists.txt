@@ -50,6 +50,9 @@ foreach(src IN LISTS fuzz_sources)
     add_test(NAME fuzz.replay.${name} COMMAND fuzz_replay_${name})
   endif()
   set_tests_properties(fuzz.replay.${name} PROPERTIES LABELS "fuzz" TIMEOUT 300)
+  if(VISFORCE_FUZZ)
+    add_dependencies(visforce_fuzz_all fuzz_replay_${name})  # `ctest --preset fuzz` runs it
+  endif()
 
   if(VISFORCE_FUZZ)
     add_executable(fuzz_${name} ${src})
