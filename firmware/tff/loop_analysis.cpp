@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/butterworth.hpp"
+
 namespace visforce::tff {
 
 namespace {
@@ -143,25 +145,6 @@ int polynomial_roots(const Polynomial& p, std::complex<double>* roots) {
   return found;
 }
 
-Result<Butterworth2> butterworth2_lowpass(double cutoff_hz, double sample_hz) {
-  if (!(sample_hz > 0.0) || !(cutoff_hz > 0.0) || !(cutoff_hz < 0.5 * sample_hz) ||
-      !std::isfinite(sample_hz)) {
-    return Status::invalid_argument;
-  }
-  // Bilinear transform with the cut-off pre-warped: H(s) = 1 / (s^2 + sqrt(2) s + 1).
-  const double w = std::tan(kPi * cutoff_hz / sample_hz);
-  const double w2 = w * w;
-  const double s2w = std::sqrt(2.0) * w;
-  const double a0 = 1.0 + s2w + w2;
-  Butterworth2 f;
-  f.b0 = w2 / a0;
-  f.b1 = 2.0 * f.b0;
-  f.b2 = f.b0;
-  f.a1 = 2.0 * (w2 - 1.0) / a0;
-  f.a2 = (1.0 - s2w + w2) / a0;
-  return f;
-}
-
 // (3.9), (3.10)
 Result<LoopModel, LoopError> vision_loop_model(const VisionLoopParams& p) {
   if (!(p.rate_hz > 0.0) || !std::isfinite(p.rate_hz) || p.delay_samples < 0 ||
@@ -183,7 +166,7 @@ Result<LoopModel, LoopError> force_loop_model(const ForceLoopParams& p) {
       p.delay_samples > kMaxLoopDelay) {
     return LoopError::invalid_argument;
   }
-  const Result<Butterworth2> f = butterworth2_lowpass(p.cutoff_hz, p.rate_hz);
+  const Result<BiquadCoefficients> f = butterworth_lowpass2(p.rate_hz, p.cutoff_hz);
   if (!f.ok()) return LoopError::invalid_argument;
   LoopModel m;
   m.sample_period_s = 1.0 / p.rate_hz;

@@ -34,14 +34,6 @@ Polynomial poly_axpy(double k, const Polynomial& a, const Polynomial& b);  ///< 
 /// or -1 when the iteration did not converge. Sorted by decreasing magnitude.
 int polynomial_roots(const Polynomial& p, std::complex<double>* roots);
 
-/// 2nd-order Butterworth low-pass by the bilinear transform with pre-warping, normalised to
-/// unity DC gain: H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2). Local to the loop
-/// analysis until firmware/core has its filter design.
-struct Butterworth2 {
-  double b0 = 0, b1 = 0, b2 = 0, a1 = 0, a2 = 0;
-};
-Result<Butterworth2> butterworth2_lowpass(double cutoff_hz, double sample_hz);
-
 /// Open loop K·G(z)·H(z) with forward G = ng/dg and feedback H = nh/dh; output y = G·e.
 struct LoopModel {
   double sample_period_s = 0.0;

@@ -15,6 +15,6 @@ add_test(NAME cli.tff
   COMMAND ${Python3_EXECUTABLE} -m unittest -v test_cli
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(cli.tff PROPERTIES
-  LABELS "unit;tools"
+  LABELS "unit;cli"
   TIMEOUT 300
   ENVIRONMENT "VISFORCE_BIN=$<TARGET_FILE:visforce>")

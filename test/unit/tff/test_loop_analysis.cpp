@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "no_allocation.hpp"
+#include "core/butterworth.hpp"
 #include "tff/loop_analysis.hpp"
 
 namespace visforce::tff {
@@ -62,22 +63,21 @@ TEST(PolynomialRoots, HandlesDoubleRootsAndHighDegree) {
   for (int i = 0; i < 19; ++i) EXPECT_NEAR(std::abs(r[i]), std::pow(0.5, 1.0 / 19), 1e-12);
 }
 
-TEST(Butterworth2, MatchesTheBilinearDesignWithPrewarping) {
-  const auto f = butterworth2_lowpass(2.5, 100.0);
+TEST(ForceLoopModel, FeedbackHoldsTheDelayAndTheCoreButterworthFilter) {
+  const auto m = force_loop_model({1.0, 100.0, 2.5, 1});
+  ASSERT_TRUE(m.ok());
+  const auto f = butterworth_lowpass2(100.0, 2.5);
   ASSERT_TRUE(f.ok());
-  // Reference values (bilinear transform with pre-warping, the design of Fig. 3.18).
-  EXPECT_NEAR(f->b0, 0.0055427172, 1e-9);
-  EXPECT_NEAR(f->a1, -1.7786317778, 1e-9);
-  EXPECT_NEAR(f->a2, 0.8008026467, 1e-9);
-  // Unity DC gain and exactly -3 dB at the cut-off (pre-warping).
-  auto h = [&](double hz) {
-    const C z = std::polar(1.0, 2 * kPi * hz / 100.0);
-    return (f->b0 + f->b1 / z + f->b2 / (z * z)) / (1.0 + f->a1 / z + f->a2 / (z * z));
-  };
-  EXPECT_NEAR(std::abs(h(0.0)), 1.0, 1e-12);
-  EXPECT_NEAR(std::abs(h(2.5)), 1.0 / std::sqrt(2.0), 1e-12);
-  EXPECT_FALSE(butterworth2_lowpass(50.0, 100.0).ok());
-  EXPECT_FALSE(butterworth2_lowpass(0.0, 100.0).ok());
+  // nh = b0 z^2 + b1 z + b2, dh = z (z^2 + a1 z + a2)
+  EXPECT_EQ(m->nh.degree, 2);
+  EXPECT_EQ(m->nh.c[2], f->b0);
+  EXPECT_EQ(m->nh.c[0], f->b2);
+  EXPECT_EQ(m->dh.degree, 3);
+  EXPECT_EQ(m->dh.c[3], 1.0);
+  EXPECT_EQ(m->dh.c[2], f->a1);
+  EXPECT_EQ(m->dh.c[1], f->a2);
+  EXPECT_EQ(m->dh.c[0], 0.0);
+  EXPECT_NEAR(f->b0, 0.0055427172102806808, 1e-15);  // scipy.signal.butter(2, 2.5, fs=100)
 }
 
 // ---- vision loop, Fig. 3.13 ----
@@ -152,7 +152,7 @@ TEST(VisionLoop, OvershootMatchesADirectSimulation) {
 // Independent step response: the robot integrates K (r - f), the contact force follows the
 // position (k · k_inv = 1), the feedback sees it one sample late through the filter.
 double force_overshoot(double K, double fs, double fc) {
-  const auto f = butterworth2_lowpass(fc, fs);
+  const auto f = butterworth_lowpass2(fs, fc);
   const double T = 1.0 / fs;
   double x = 0, x_prev = 0;            // force (robot position · k) now and one sample ago
   double d1 = 0, d2 = 0, y1 = 0, y2 = 0;  // filter input/output history
@@ -173,7 +173,7 @@ double force_overshoot(double K, double fs, double fc) {
 
 // Gain margin from the frequency response: 1 / |L(e^{jωT})| where its phase is −180°.
 double force_gain_margin(double K, double fs, double fc, int delay) {
-  const auto f = butterworth2_lowpass(fc, fs);
+  const auto f = butterworth_lowpass2(fs, fc);
   const double T = 1.0 / fs;
   auto L = [&](double w) {
     const C z = std::polar(1.0, w * T);
