@@ -611,8 +611,7 @@ void Parser::parse_body(SubtaskSpec& s, SourcePos open) {
     dir_pos_[i] = SourcePos{};
   }
   seen_relation_ = seen_skill_ = seen_until_ = seen_abort_ = seen_timeout_ = false;
-  static const char* const kKeywords[] = {"with", "task", "skill", "until", "abort", "timeout",
-                                          "TASK", "SUBTASK"};
+  static const char* const kKeywords[] = {"with", "task", "skill", "until", "abort", "timeout"};
   while (!failed_) {
     Token t = peek();
     if (t.kind == Tok::end) {
