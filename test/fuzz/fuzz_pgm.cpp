@@ -1,5 +1,6 @@
 // Fuzz target for the PGM reader: any input either parses into a consistent image or throws
 // PgmError; nothing else (no crash, no other exception, no out-of-bounds read).
+// fuzz-deps: visforce_pgm
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
