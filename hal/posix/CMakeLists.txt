@@ -1,3 +1,8 @@
-# Host-only backends (exceptions and the standard library allowed).
-add_library(visforce_hal_posix INTERFACE)
-target_link_libraries(visforce_hal_posix INTERFACE visforce_hal_interfaces)
+# Host-only backends (exceptions and the standard library allowed): the in-process and
+# Unix-socket virtual CAN buses, SocketCAN, candump logs, the POSIX clock and periodic threads.
+find_package(Threads REQUIRED)
+visforce_host_library(visforce_hal_posix
+  SOURCES
+    inproc_can_bus.cpp
+  INCLUDES ${PROJECT_SOURCE_DIR}
+  DEPENDS visforce_hal_interfaces Threads::Threads)

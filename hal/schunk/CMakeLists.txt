@@ -1,2 +1,6 @@
+# SCHUNK FT 450/45 over CAN (ATI NETCANOEM): protocol encode/decode and the sensor driver.
 visforce_hal_module(visforce_hal_schunk
-  DEPENDS visforce_hal_interfaces)
+  SOURCES
+    protocol.cpp
+    driver.cpp
+  DEPENDS visforce_hal_interfaces visforce_core)
