@@ -22,7 +22,6 @@
 // Not thread-safe: one thread drives the bus and all its nodes.
 
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
@@ -31,6 +30,7 @@
 #include <vector>
 
 #include "hal/posix/can_faults.hpp"
+#include "hal/posix/fixed_ring.hpp"
 #include "visforce/hal/can_port.hpp"
 
 namespace visforce::hal::posix {
@@ -66,14 +66,15 @@ class InProcessCanBus {
       TimeUs enqueued_us;
       TimeUs deadline_us;
     };
-    Node(InProcessCanBus& bus, std::string name) : bus_(bus), name_(std::move(name)) {}
+    Node(InProcessCanBus& bus, std::string name)
+        : bus_(bus), name_(std::move(name)), tx_(bus.config_.tx_capacity), rx_(bus.config_.rx_capacity) {}
     void deliver(const CanFrame& f);
     void set_counters(int tec, int rec, TimeUs t_us);
 
     InProcessCanBus& bus_;
     std::string name_;
-    std::deque<Queued> tx_;
-    std::deque<CanFrame> rx_;
+    FixedRing<Queued> tx_;
+    FixedRing<CanFrame> rx_;
     std::vector<CanFilter> filters_;
     CanStats stats_{};
     int tec_ = 0;

@@ -92,6 +92,8 @@ void SchunkDriver::request(TimeUs now) {
 }
 
 void SchunkDriver::poll(TimeUs now) {
+  const Phase phase_at_entry = phase_;
+  poll_now_ = now;
   CanFrame f;
   for (int n = 0; n < kMaxFramesPerPoll && port_.receive(f) == HalStatus::ok; ++n) {
     if (f.is_error()) {
@@ -109,7 +111,6 @@ void SchunkDriver::poll(TimeUs now) {
     if (phase_ == Phase::running) {
       handle_running(f);
     } else if (phase_ == Phase::starting) {
-      poll_now_ = now;
       handle_startup(f);
     } else {
       ++stats_.late_frames;
@@ -131,6 +132,7 @@ void SchunkDriver::poll(TimeUs now) {
       if (ex_.active && now > ex_.deadline_us) close_exchange(now, false);
       break;
     case Phase::resetting:
+      if (phase_at_entry != Phase::resetting) break;  // entered in this poll: keep its status
       if (now >= reset_until_us_) {
         start(now);
       } else {
@@ -203,7 +205,7 @@ void SchunkDriver::handle_running(const CanFrame& f) {
   // is counted, the sample stands.
   if (ex_.first_fault != SchunkStatus::ok) finish_cycle(ex_.first_fault);
   ex_.active = false;
-  publish(combine(ex_.first, *b), ex_.first_stamp_us, f.timestamp_us);
+  publish(combine(ex_.first, *b), ex_.first_stamp_us, poll_now_);
 }
 
 void SchunkDriver::note_fault(SchunkStatus s) {
