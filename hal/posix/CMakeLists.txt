@@ -4,5 +4,10 @@ find_package(Threads REQUIRED)
 visforce_host_library(visforce_hal_posix
   SOURCES
     inproc_can_bus.cpp
+    unix_can_bus.cpp
+    socketcan_port.cpp
+    candump.cpp
+    posix_clock.cpp
+    periodic.cpp
   INCLUDES ${PROJECT_SOURCE_DIR}
   DEPENDS visforce_hal_interfaces Threads::Threads)
