@@ -3,6 +3,6 @@ find_package(CLI11 REQUIRED)
 file(GLOB subcommands CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 visforce_host_executable(visforce
   SOURCES main.cpp ${subcommands}
-  DEPENDS CLI11::CLI11 visforce_core)
+  DEPENDS CLI11::CLI11 visforce_core visforce_hal_posix)
 target_include_directories(visforce PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(visforce PRIVATE VISFORCE_VERSION_STRING="${PROJECT_VERSION}")
