@@ -11,6 +11,7 @@ PACKAGES=(
   qemu-system-arm
   python3 python3-numpy python3-matplotlib
   valgrind clang libclang-rt-14-dev
+  can-utils
 )
 
 missing=()
