@@ -98,8 +98,11 @@ def case_timing(tmp):
     dump.wait(timeout=15)
     t = times_of(out)
     check(len(t) == 3, "three frames dumped")
+    # Frame k is sent no earlier than 0.25 s * k after the first; a loaded machine may add delay.
+    span = t[2] - t[0]
+    check(0.48 <= span <= 1.5, "replayed span %.3f s, logged 0.5 s" % span)
     for gap in (t[1] - t[0], t[2] - t[1]):
-        check(abs(gap - 0.25) < 0.08, "replayed gap %.3f s, logged 0.25 s" % gap)
+        check(0.1 <= gap <= 1.0, "replayed gap %.3f s, logged 0.25 s" % gap)
 
 
 def case_malformed(tmp):

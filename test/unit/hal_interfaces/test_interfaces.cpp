@@ -20,7 +20,8 @@ TEST(CanFrameHelpers, IdentifiersFlagsAndValidity) {
   const CanFrame s = make_std_frame(0xFFF, d, 3);
   EXPECT_EQ(s.can_id, 0x7FFu);
   EXPECT_FALSE(s.is_extended());
-  const CanFrame e = make_ext_frame(0x3FFFFFFF, d, 12);
+  const std::uint8_t twelve[12] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+  const CanFrame e = make_ext_frame(0x3FFFFFFF, twelve, 12);  // only 8 bytes are kept
   EXPECT_EQ(e.id(), 0x1FFFFFFFu);
   EXPECT_TRUE(e.is_extended());
   EXPECT_EQ(e.len, 8);
@@ -41,6 +42,14 @@ TEST(CanFrameHelpers, IdentifiersFlagsAndValidity) {
   CanFrame rtr2 = rtr;
   rtr2.data[0] = 1;
   EXPECT_TRUE(same_frame(rtr, rtr2));
+}
+
+TEST(CanFrameHelpers, MakeFrameKeepsFlagsAndAtMostEightBytes) {
+  const CanFrame f = make_frame(0x1234u | kCanEffFlag, {1, 2, 3, 4, 5, 6, 7, 8, 9, 10});
+  EXPECT_EQ(f.can_id, 0x1234u | kCanEffFlag);
+  EXPECT_EQ(f.len, 8);
+  EXPECT_EQ(f.data[7], 8);
+  EXPECT_EQ(make_frame(0x7, {}).len, 0);
 }
 
 TEST(CanFrameHelpers, FiltersFollowLinuxSemantics) {

@@ -17,27 +17,19 @@ using visforce::TimeUs;
 using namespace visforce::hal;
 using namespace visforce::hal::posix;
 
-CanFrame make(std::uint32_t id, std::initializer_list<std::uint8_t> data) {
-  CanFrame f;
-  f.can_id = id;
-  f.len = static_cast<std::uint8_t>(data.size());
-  std::size_t i = 0;
-  for (auto b : data) f.data[i++] = b;
-  return f;
-}
 
 std::vector<CanFrame> every_kind() {
-  CanFrame rtr0 = make(0x7FF, {});
+  CanFrame rtr0 = make_frame(0x7FF, {});
   rtr0.can_id |= kCanRtrFlag;
-  CanFrame rtr5 = make(0x1234567u | kCanEffFlag, {});
+  CanFrame rtr5 = make_frame(0x1234567u | kCanEffFlag, {});
   rtr5.can_id |= kCanRtrFlag;
   rtr5.len = 5;
-  CanFrame err = make(kCanErrFlag | kCanErrCrtl | kCanErrCnt, {0, kCanErrCrtlTxWarning, 0, 0, 0, 0, 97, 3});
-  return {make(0x000, {}),
-          make(0x123, {0xDE, 0xAD, 0xBE, 0xEF}),
-          make(0x7FF, {1, 2, 3, 4, 5, 6, 7, 8}),
-          make(0x1FFFFFFFu | kCanEffFlag, {0xAA}),
-          make(0x00000001u | kCanEffFlag, {}),
+  CanFrame err = make_frame(kCanErrFlag | kCanErrCrtl | kCanErrCnt, {0, kCanErrCrtlTxWarning, 0, 0, 0, 0, 97, 3});
+  return {make_frame(0x000, {}),
+          make_frame(0x123, {0xDE, 0xAD, 0xBE, 0xEF}),
+          make_frame(0x7FF, {1, 2, 3, 4, 5, 6, 7, 8}),
+          make_frame(0x1FFFFFFFu | kCanEffFlag, {0xAA}),
+          make_frame(0x00000001u | kCanEffFlag, {}),
           rtr0,
           rtr5,
           err};

@@ -27,27 +27,35 @@ TEST(PosixClock, IsMonotonicMicroseconds) {
 }
 
 TEST(PeriodicTimer, ReleasesOnAbsoluteTimes) {
+  // Exact whatever the machine's load: releases sit on the period grid, and the index counts
+  // every release including those a preempted test skipped.
   const TimeUs start = monotonic_now_us() + 1000;
   PeriodicTimer timer(2000, start);
-  for (std::uint64_t i = 0; i < 10; ++i) {
+  std::uint64_t expected_index = 0;
+  std::uint64_t missed = 0;
+  for (int i = 0; i < 10; ++i) {
     const Activation a = timer.wait_next();
-    EXPECT_EQ(a.index, i);
-    EXPECT_EQ(a.release_us, start + static_cast<TimeUs>(i) * 2000);
+    expected_index += a.missed;
+    missed += a.missed;
+    EXPECT_EQ(a.index, expected_index);
+    EXPECT_EQ(a.release_us, start + static_cast<TimeUs>(a.index) * 2000);
     EXPECT_GE(a.woke_us, a.release_us);
+    ++expected_index;
   }
   EXPECT_EQ(timer.stats().activations, 10u);
+  EXPECT_EQ(timer.stats().missed_releases, missed);
 }
 
 TEST(PeriodicTimer, AnOverrunSkipsTheMissedReleases) {
   const TimeUs start = monotonic_now_us();
   PeriodicTimer timer(2000, start);
-  timer.wait_next();
-  ::usleep(7000);  // overrun: releases at 2, 4 and 6 ms pass
+  const Activation first = timer.wait_next();
+  ::usleep(7000);  // overrun: at least the releases 2 and 4 ms after it pass
   const Activation a = timer.wait_next();
   EXPECT_GE(a.missed, 2u);
-  EXPECT_EQ(a.index, 1u + a.missed);
+  EXPECT_EQ(a.index, first.index + 1u + a.missed);
   EXPECT_EQ(a.release_us, start + static_cast<TimeUs>(a.index) * 2000);
-  EXPECT_EQ(timer.stats().missed_releases, a.missed);
+  EXPECT_EQ(timer.stats().missed_releases, first.missed + a.missed);
 }
 
 TEST(PeriodicThread, RunsAndStopsAndSaysHowItIsScheduled) {

@@ -51,14 +51,6 @@ class UnixCanBusTest : public ::testing::Test {
   UnixCanOptions opts_;
 };
 
-CanFrame frame(std::uint32_t id, std::initializer_list<std::uint8_t> data) {
-  CanFrame f;
-  f.can_id = id;
-  f.len = static_cast<std::uint8_t>(data.size());
-  std::size_t i = 0;
-  for (auto b : data) f.data[i++] = b;
-  return f;
-}
 
 TEST_F(UnixCanBusTest, EveryOtherNodeGetsTheFrame) {
   auto a = join();
@@ -66,7 +58,7 @@ TEST_F(UnixCanBusTest, EveryOtherNodeGetsTheFrame) {
   auto c = join();
   EXPECT_EQ(a->peer_count(), 2u);
   const TimeUs before = monotonic_now_us();
-  CanFrame ext = frame(0x1ABCDEF, {1, 2, 3, 4, 5, 6, 7, 8});
+  CanFrame ext = make_frame(0x1ABCDEF, {1, 2, 3, 4, 5, 6, 7, 8});
   ext.can_id |= kCanEffFlag;
   ASSERT_EQ(a->send(ext, monotonic_now_us() + 100'000), HalStatus::ok);
   for (auto* p : {b.get(), c.get()}) {
@@ -134,7 +126,7 @@ TEST_F(UnixCanBusTest, FramesCrossProcesses) {
       for (int i = 0; i < 200 && child.peer_count() == 0; ++i) ::usleep(1000);
       code = 0;
       for (std::uint8_t i = 0; i < 50; ++i) {
-        if (child.send(frame(0x100u + i, {i, static_cast<std::uint8_t>(i * 3)}), monotonic_now_us() + 1'000'000) !=
+        if (child.send(make_frame(0x100u + i, {i, static_cast<std::uint8_t>(i * 3)}), monotonic_now_us() + 1'000'000) !=
             HalStatus::ok) {
           code = 2;
         }
@@ -164,7 +156,7 @@ TEST_F(UnixCanBusTest, AFullPeerMakesTheSenderMissItsDeadline) {
   int ok = 0;
   HalStatus last = HalStatus::ok;
   for (int i = 0; i < 40 && last == HalStatus::ok; ++i) {
-    last = a->send(frame(0x10, {1}), monotonic_now_us() + 2000);
+    last = a->send(make_frame(0x10, {1}), monotonic_now_us() + 2000);
     ok += last == HalStatus::ok;
   }
   EXPECT_EQ(last, HalStatus::deadline_missed);  // b never reads
@@ -177,8 +169,8 @@ TEST_F(UnixCanBusTest, FiltersApplyOnReceive) {
   auto b = join();
   const CanFilter f0 = std_filter(0x200, 0x7F0);
   b->set_filters(&f0, 1);
-  a->send(frame(0x123, {}), monotonic_now_us() + 100'000);
-  a->send(frame(0x20A, {9}), monotonic_now_us() + 100'000);
+  a->send(make_frame(0x123, {}), monotonic_now_us() + 100'000);
+  a->send(make_frame(0x20A, {9}), monotonic_now_us() + 100'000);
   CanFrame f;
   ASSERT_TRUE(receive_within(*b, f));
   EXPECT_EQ(f.can_id, 0x20Au);
@@ -198,7 +190,7 @@ TEST_F(UnixCanBusTest, InjectedFaults) {
   deaf.faults.drop_rate = 1.0;
   UnixCanPort d("test", deaf);
   const TimeUs t0 = monotonic_now_us();
-  ASSERT_EQ(a->send(frame(0x42, {1, 2}), t0 + 100'000), HalStatus::ok);
+  ASSERT_EQ(a->send(make_frame(0x42, {1, 2}), t0 + 100'000), HalStatus::ok);
   CanFrame f;
   ASSERT_TRUE(receive_within(b, f));
   EXPECT_TRUE(f.is_error());
@@ -214,14 +206,14 @@ TEST_F(UnixCanBusTest, InjectedFaults) {
 TEST_F(UnixCanBusTest, ForcedBusOff) {
   auto a = join();
   auto b = join();
-  a->force_bus_off(20'000);
+  a->force_bus_off(100'000);
   EXPECT_EQ(a->state(), CanBusState::bus_off);
-  EXPECT_EQ(a->send(frame(0x1, {}), monotonic_now_us() + 100'000), HalStatus::bus_off);
+  EXPECT_EQ(a->send(make_frame(0x1, {}), monotonic_now_us() + 100'000), HalStatus::bus_off);
   CanFrame f;
   ASSERT_EQ(a->receive(f), HalStatus::ok);
   EXPECT_EQ(f.can_id & kCanErrBusOff, kCanErrBusOff);
-  b->send(frame(0x2, {}), monotonic_now_us() + 100'000);
-  ::usleep(25'000);
+  b->send(make_frame(0x2, {}), monotonic_now_us() + 100'000);
+  ::usleep(130'000);
   ASSERT_EQ(a->receive(f), HalStatus::ok);  // the restart report; 0x2 was lost while off
   EXPECT_EQ(f.can_id & kCanErrRestarted, kCanErrRestarted);
   EXPECT_EQ(a->receive(f), HalStatus::empty);

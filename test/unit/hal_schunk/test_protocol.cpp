@@ -17,14 +17,6 @@ using namespace visforce::hal::schunk;
 
 constexpr std::uint8_t kBase = 0x20;
 
-CanFrame raw(std::uint32_t id, std::initializer_list<std::uint8_t> bytes) {
-  CanFrame f;
-  f.can_id = id;
-  f.len = static_cast<std::uint8_t>(bytes.size());
-  std::size_t i = 0;
-  for (auto b : bytes) f.data[i++] = b;
-  return f;
-}
 
 void expect_frame(const CanFrame& got, std::uint32_t id, std::initializer_list<std::uint8_t> bytes) {
   EXPECT_EQ(got.can_id, id);
@@ -74,8 +66,8 @@ TEST(SchunkProtocol, GoldenGaugeReplyIsInterleaved) {
   expect_frame(f[0], 0x200, {0x80, 0x01, 0x00, 0x01, 0x01, 0x2C, 0x7F, 0xFF});
   expect_frame(f[1], 0x201, {0xFF, 0xFE, 0xFE, 0x70, 0x80, 0x00});
 
-  const auto a = decode_gauges_first(kBase, raw(0x200, {0x00, 0x40, 0xFF, 0x9C, 0x00, 0x64, 0x12, 0x34}));
-  const auto b = decode_gauges_second(kBase, raw(0x201, {0x00, 0x0A, 0xFF, 0xF6, 0x43, 0x21}));
+  const auto a = decode_gauges_first(kBase, make_frame(0x200, {0x00, 0x40, 0xFF, 0x9C, 0x00, 0x64, 0x12, 0x34}));
+  const auto b = decode_gauges_second(kBase, make_frame(0x201, {0x00, 0x0A, 0xFF, 0xF6, 0x43, 0x21}));
   ASSERT_TRUE(a.ok());
   ASSERT_TRUE(b.ok());
   const GaugeReading g = combine(*a, *b);
@@ -114,20 +106,20 @@ TEST(SchunkProtocol, GoldenOtherReplies) {
   expect_frame(reply_set_bit_rate(kBase, 7), 0x20E, {0x07});
   expect_frame(reply_firmware_version(kBase, {3, 4, 1017}), 0x20F, {0x03, 0x04, 0x03, 0xF9});
 
-  EXPECT_STREQ(decode_serial(kBase, raw(0x205, {'A', 'B', 'C', '1', '2', 0, 0, 0}))->text, "ABC12");
-  EXPECT_EQ(*decode_active_calibration(kBase, raw(0x206, {0x0F})), 15);
-  const auto c = decode_counts_per_unit(kBase, raw(0x207, {0x00, 0x0F, 0x42, 0x40, 0x00, 0x00, 0x03, 0xE8}));
+  EXPECT_STREQ(decode_serial(kBase, make_frame(0x205, {'A', 'B', 'C', '1', '2', 0, 0, 0}))->text, "ABC12");
+  EXPECT_EQ(*decode_active_calibration(kBase, make_frame(0x206, {0x0F})), 15);
+  const auto c = decode_counts_per_unit(kBase, make_frame(0x207, {0x00, 0x0F, 0x42, 0x40, 0x00, 0x00, 0x03, 0xE8}));
   ASSERT_TRUE(c.ok());
   EXPECT_EQ(c->force, 1'000'000u);
   EXPECT_EQ(c->torque, 1000u);
-  const auto u = decode_unit_codes(kBase, raw(0x208, {0x01, 0x04}));
+  const auto u = decode_unit_codes(kBase, make_frame(0x208, {0x01, 0x04}));
   ASSERT_TRUE(u.ok());
   EXPECT_EQ(u->force, 1);
   EXPECT_EQ(u->torque, 4);
-  EXPECT_EQ(*decode_adc_voltage(kBase, raw(0x209, {0x12, 0x34})), 0x1234);
-  EXPECT_EQ(*decode_set_base_id(kBase, raw(0x20D, {0x7F})), 0x7F);
-  EXPECT_EQ(*decode_set_bit_rate(kBase, raw(0x20E, {0x03})), 3);
-  const auto v = decode_firmware_version(kBase, raw(0x20F, {0x02, 0x11, 0x10, 0x01}));
+  EXPECT_EQ(*decode_adc_voltage(kBase, make_frame(0x209, {0x12, 0x34})), 0x1234);
+  EXPECT_EQ(*decode_set_base_id(kBase, make_frame(0x20D, {0x7F})), 0x7F);
+  EXPECT_EQ(*decode_set_bit_rate(kBase, make_frame(0x20E, {0x03})), 3);
+  const auto v = decode_firmware_version(kBase, make_frame(0x20F, {0x02, 0x11, 0x10, 0x01}));
   ASSERT_TRUE(v.ok());
   EXPECT_EQ(v->major, 2);
   EXPECT_EQ(v->minor, 0x11);
@@ -139,14 +131,14 @@ TEST(SchunkProtocol, RequestsDecodeAsTheSensorSeesThem) {
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->opcode, Opcode::read_matrix_row);
   EXPECT_EQ(r->arg, 5);
-  EXPECT_EQ(decode_request(kBase, raw(0x202, {6})).error(), DecodeError::bad_value);
-  EXPECT_EQ(decode_request(kBase, raw(0x206, {16})).error(), DecodeError::bad_value);
-  EXPECT_EQ(decode_request(kBase, raw(0x209, {1})).error(), DecodeError::bad_value);  // no ADC channel 1
-  EXPECT_EQ(decode_request(kBase, raw(0x20D, {0x80})).error(), DecodeError::bad_value);
-  EXPECT_EQ(decode_request(kBase, raw(0x200, {0})).error(), DecodeError::wrong_dlc);
-  EXPECT_EQ(decode_request(kBase, raw(0x201, {})).error(), DecodeError::wrong_id);  // reply-only
-  EXPECT_EQ(decode_request(kBase, raw(0x20A, {})).error(), DecodeError::wrong_id);  // unused opcode
-  EXPECT_EQ(decode_request(kBase, raw(0x210, {})).error(), DecodeError::wrong_id);  // other sensor
+  EXPECT_EQ(decode_request(kBase, make_frame(0x202, {6})).error(), DecodeError::bad_value);
+  EXPECT_EQ(decode_request(kBase, make_frame(0x206, {16})).error(), DecodeError::bad_value);
+  EXPECT_EQ(decode_request(kBase, make_frame(0x209, {1})).error(), DecodeError::bad_value);  // no ADC channel 1
+  EXPECT_EQ(decode_request(kBase, make_frame(0x20D, {0x80})).error(), DecodeError::bad_value);
+  EXPECT_EQ(decode_request(kBase, make_frame(0x200, {0})).error(), DecodeError::wrong_dlc);
+  EXPECT_EQ(decode_request(kBase, make_frame(0x201, {})).error(), DecodeError::wrong_id);  // reply-only
+  EXPECT_EQ(decode_request(kBase, make_frame(0x20A, {})).error(), DecodeError::wrong_id);  // unused opcode
+  EXPECT_EQ(decode_request(kBase, make_frame(0x210, {})).error(), DecodeError::wrong_id);  // other sensor
 }
 
 TEST(SchunkProtocol, UnitConversions) {
@@ -190,40 +182,40 @@ CanFrame flagged(CanFrame f, std::uint32_t flags) {
 }
 
 TEST(SchunkProtocol, MalformedFramesAreRejectedWithTheirReason) {
-  const CanFrame good_a = raw(0x200, {0, 0, 0, 1, 0, 2, 0, 3});
-  const CanFrame good_b = raw(0x201, {0, 1, 0, 2, 0, 3});
+  const CanFrame good_a = make_frame(0x200, {0, 0, 0, 1, 0, 2, 0, 3});
+  const CanFrame good_b = make_frame(0x201, {0, 1, 0, 2, 0, 3});
   CanFrame ext = good_a;
   ext.can_id = 0x200u | kCanEffFlag;
   const std::vector<Malformed> first = {
-      {"7 bytes", raw(0x200, {0, 0, 0, 1, 0, 2, 0}), DecodeError::wrong_dlc},
-      {"0 bytes (that is the request)", raw(0x200, {}), DecodeError::wrong_dlc},
-      {"second frame's id", raw(0x201, {0, 0, 0, 1, 0, 2, 0, 3}), DecodeError::wrong_id},
-      {"other sensor", raw(0x210, {0, 0, 0, 1, 0, 2, 0, 3}), DecodeError::wrong_id},
+      {"7 bytes", make_frame(0x200, {0, 0, 0, 1, 0, 2, 0}), DecodeError::wrong_dlc},
+      {"0 bytes (that is the request)", make_frame(0x200, {}), DecodeError::wrong_dlc},
+      {"second frame's id", make_frame(0x201, {0, 0, 0, 1, 0, 2, 0, 3}), DecodeError::wrong_id},
+      {"other sensor", make_frame(0x210, {0, 0, 0, 1, 0, 2, 0, 3}), DecodeError::wrong_id},
       {"29-bit id", ext, DecodeError::extended_id},
       {"remote frame", flagged(good_a, kCanRtrFlag), DecodeError::remote_frame},
       {"error frame", flagged(good_a, kCanErrFlag), DecodeError::error_frame},
   };
   for (const auto& m : first) EXPECT_EQ(decode_gauges_first(kBase, m.frame).error(), m.expected) << m.what;
-  EXPECT_EQ(decode_gauges_second(kBase, raw(0x201, {0, 1, 0, 2, 0, 3, 0, 0})).error(), DecodeError::wrong_dlc);
+  EXPECT_EQ(decode_gauges_second(kBase, make_frame(0x201, {0, 1, 0, 2, 0, 3, 0, 0})).error(), DecodeError::wrong_dlc);
   EXPECT_EQ(decode_gauges_second(kBase, good_a).error(), DecodeError::wrong_id);
   EXPECT_TRUE(decode_gauges_second(kBase, good_b).ok());
 
-  EXPECT_EQ(decode_matrix_part(kBase, raw(0x205, {0, 0, 0, 0, 0, 0, 0, 0})).error(), DecodeError::wrong_id);
-  EXPECT_EQ(decode_matrix_part(kBase, raw(0x203, {0, 0, 0, 0})).error(), DecodeError::wrong_dlc);
-  EXPECT_EQ(decode_serial(kBase, raw(0x205, {'A', 'B', 0x07, 0, 0, 0, 0, 0})).error(), DecodeError::bad_value);
-  EXPECT_EQ(decode_serial(kBase, raw(0x205, {'A'})).error(), DecodeError::wrong_dlc);
-  EXPECT_EQ(decode_active_calibration(kBase, raw(0x206, {16})).error(), DecodeError::bad_value);
-  EXPECT_EQ(decode_active_calibration(kBase, raw(0x206, {1, 2})).error(), DecodeError::wrong_dlc);
-  EXPECT_EQ(decode_counts_per_unit(kBase, raw(0x207, {0, 0, 0, 0, 0, 0, 0, 1})).error(), DecodeError::bad_value);
-  EXPECT_EQ(decode_counts_per_unit(kBase, raw(0x207, {0, 0, 0, 1})).error(), DecodeError::wrong_dlc);
-  EXPECT_EQ(decode_unit_codes(kBase, raw(0x208, {0, 3})).error(), DecodeError::bad_value);
-  EXPECT_EQ(decode_unit_codes(kBase, raw(0x208, {2, 7})).error(), DecodeError::bad_value);
-  EXPECT_EQ(decode_unit_codes(kBase, raw(0x208, {2})).error(), DecodeError::wrong_dlc);
-  EXPECT_EQ(decode_adc_voltage(kBase, raw(0x209, {1, 2, 3})).error(), DecodeError::wrong_dlc);
-  EXPECT_EQ(decode_set_base_id(kBase, raw(0x20D, {0x80})).error(), DecodeError::bad_value);
-  EXPECT_EQ(decode_set_bit_rate(kBase, raw(0x20E, {})).error(), DecodeError::wrong_dlc);
-  EXPECT_EQ(decode_firmware_version(kBase, raw(0x20F, {3, 4, 1})).error(), DecodeError::wrong_dlc);
-  EXPECT_EQ(decode_firmware_version(kBase, raw(0x21F, {3, 4, 0, 1})).error(), DecodeError::wrong_id);
+  EXPECT_EQ(decode_matrix_part(kBase, make_frame(0x205, {0, 0, 0, 0, 0, 0, 0, 0})).error(), DecodeError::wrong_id);
+  EXPECT_EQ(decode_matrix_part(kBase, make_frame(0x203, {0, 0, 0, 0})).error(), DecodeError::wrong_dlc);
+  EXPECT_EQ(decode_serial(kBase, make_frame(0x205, {'A', 'B', 0x07, 0, 0, 0, 0, 0})).error(), DecodeError::bad_value);
+  EXPECT_EQ(decode_serial(kBase, make_frame(0x205, {'A'})).error(), DecodeError::wrong_dlc);
+  EXPECT_EQ(decode_active_calibration(kBase, make_frame(0x206, {16})).error(), DecodeError::bad_value);
+  EXPECT_EQ(decode_active_calibration(kBase, make_frame(0x206, {1, 2})).error(), DecodeError::wrong_dlc);
+  EXPECT_EQ(decode_counts_per_unit(kBase, make_frame(0x207, {0, 0, 0, 0, 0, 0, 0, 1})).error(), DecodeError::bad_value);
+  EXPECT_EQ(decode_counts_per_unit(kBase, make_frame(0x207, {0, 0, 0, 1})).error(), DecodeError::wrong_dlc);
+  EXPECT_EQ(decode_unit_codes(kBase, make_frame(0x208, {0, 3})).error(), DecodeError::bad_value);
+  EXPECT_EQ(decode_unit_codes(kBase, make_frame(0x208, {2, 7})).error(), DecodeError::bad_value);
+  EXPECT_EQ(decode_unit_codes(kBase, make_frame(0x208, {2})).error(), DecodeError::wrong_dlc);
+  EXPECT_EQ(decode_adc_voltage(kBase, make_frame(0x209, {1, 2, 3})).error(), DecodeError::wrong_dlc);
+  EXPECT_EQ(decode_set_base_id(kBase, make_frame(0x20D, {0x80})).error(), DecodeError::bad_value);
+  EXPECT_EQ(decode_set_bit_rate(kBase, make_frame(0x20E, {})).error(), DecodeError::wrong_dlc);
+  EXPECT_EQ(decode_firmware_version(kBase, make_frame(0x20F, {3, 4, 1})).error(), DecodeError::wrong_dlc);
+  EXPECT_EQ(decode_firmware_version(kBase, make_frame(0x21F, {3, 4, 0, 1})).error(), DecodeError::wrong_id);
 }
 
 TEST(SchunkProtocol, EveryErrorAndOpcodeHasAName) {

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 
 namespace visforce::hal {
 
@@ -86,6 +87,17 @@ constexpr CanFrame make_std_frame(std::uint32_t id, const std::uint8_t* data, st
 constexpr CanFrame make_ext_frame(std::uint32_t id, const std::uint8_t* data, std::uint8_t len) {
   CanFrame f = make_std_frame(0, data, len);
   f.can_id = (id & kCanEffMask) | kCanEffFlag;
+  return f;
+}
+
+/// A frame with `can_id` taken as it is (flags included) and the given bytes (at most 8 kept).
+constexpr CanFrame make_frame(std::uint32_t can_id, std::initializer_list<std::uint8_t> bytes) {
+  CanFrame f;
+  f.can_id = can_id;
+  for (std::uint8_t b : bytes) {
+    if (f.len == kCanMaxLen) break;
+    f.data[f.len++] = b;
+  }
   return f;
 }
 
