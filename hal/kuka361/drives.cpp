@@ -63,7 +63,7 @@ HalStatus Kuka361Drives::read_joints(TimeUs now, JointVec& q) {
     if (state_ != DriveState::disabled) trip(StopReason::encoder_error, now);
     return st;
   }
-  q_ = joints_from_ticks(s);
+  q_ = joints_from_ticks(s, config_.signs);
   have_joints_ = true;
   q = q_;
   return HalStatus::ok;
@@ -153,7 +153,7 @@ DriveStatus Kuka361Drives::step(TimeUs now, const JointVec& qd_rad_s) {
         }
       }
     }
-    const DriveCommand c = drive_command(qd, config_.velocity_limit_rad_s);
+    const DriveCommand c = drive_command(qd, config_.velocity_limit_rad_s, config_.signs);
     volts = c.volts;
     out.velocity_limited = c.velocity_limited;
     out.voltage_clamped = c.voltage_clamped;

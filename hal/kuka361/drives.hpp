@@ -63,6 +63,7 @@ struct DriveTiming {
 
 struct DriveConfig {
   DriveTiming timing{};
+  JointSigns signs = kOrocosHardwareSigns;  ///< hardware → controller joints (see scaling.hpp)
   double velocity_limit_rad_s = kVelocityLimitRadS;
   bool check_joint_limits = true;
 };

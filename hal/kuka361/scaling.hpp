@@ -2,18 +2,20 @@
 // KUKA IR 361 analogue I/O scalings (facts: /shared/facts/kuka361.md, from the KU Leuven OROCOS
 // configuration): drive reference volts ↔ joint velocity, encoder ticks ↔ joint angle.
 //
-// Joint values in the kinematic model (q, what firmware/robot uses) and at the hardware (q_hw,
-// what drives and encoders see) differ by the hardware sign vector s = [−1, 1, 1, −1, 1, −1]:
+// Joint values of the controller (q, what the partitions and firmware/robot use) and at the
+// hardware (q_hw, what drives and encoders see) differ by a sign vector, by default the OROCOS
+// hardware sign vector s = [−1, 1, 1, −1, 1, −1]:
 //     q = s ⊙ q_hw,  q̇ = s ⊙ q̇_hw.
+// Only the product of this vector and robot::Kuka361's JointSigns reaches the kinematics: apply
+// the OROCOS vector in one of the two places, not both (docs/hal.md).
 // Drives (velocity-controlled, one ±10 V reference per axis):
 //     V = k · q̇_hw + V_off      (k: volts per rad/s at the joint, V_off: drive offset)
 // Encoders (absolute, 4096 ticks per motor revolution, gear ratio n, signed):
 //     q_hw = (ticks − ticks_off) · 2π / (n · 4096)
 //
-// Joint range limits were never published for this robot; the values below are a conservative
-// choice (docs/hal.md explains it): narrower than the mechanics of a robot of this class, wide
-// enough for the book's contour-following workspace. Narrow them further on a real robot after
-// measuring its hard stops.
+// Joint range limits were never published for this robot; the values below are the conservative
+// ranges of robot::kuka361_default_limits() (docs/kinematics.md), in the controller's joint
+// values: the controller keeps inside them, the drive layer is the last guard (docs/hal.md).
 
 #include <array>
 #include <cstddef>
@@ -36,36 +38,42 @@ struct AxisParameters {
   double drive_offset_v;          ///< V_off
   double gear_ratio;              ///< n (signed: axis 2 turns the other way)
   std::int32_t encoder_offset;    ///< ticks at q_hw = 0
-  int sign;                       ///< s_i: model joint = s_i · hardware joint
-  double q_min_rad;               ///< model joint range (conservative, see above)
+  double q_min_rad;               ///< joint range, controller joint values (see above)
   double q_max_rad;
 };
 
 constexpr std::array<AxisParameters, kAxes> kAxesParameters = {{
-    {2.5545, -0.04464, 94.14706, 1000004, -1, -2.5, 2.5},
-    {2.67804, -0.04684, -103.23529, 1000000, 1, -1.2, 1.2},
-    {1.37350, -0.07839, 51.44118, 1000002, 1, -2.0, 2.0},
-    {2.34301, -0.05163, 175.0, 449784, -1, -2.8, 2.8},
-    {2.0058, -0.04829, 150.0, 1035056, 1, -2.0, 2.0},
-    {3.3786, -0.05351, 131.64395, 1230656, -1, -3.0, 3.0},
+    {2.5545, -0.04464, 94.14706, 1000004, -2.6, 2.6},
+    {2.67804, -0.04684, -103.23529, 1000000, -1.2, 1.2},
+    {1.37350, -0.07839, 51.44118, 1000002, -2.0, 2.0},
+    {2.34301, -0.05163, 175.0, 449784, -2.6, 2.6},
+    {2.0058, -0.04829, 150.0, 1035056, -2.6, 2.6},
+    {3.3786, -0.05351, 131.64395, 1230656, -3.0, 3.0},
 }};
+
+/// Sign of each joint between hardware and controller joint values: q = s ⊙ q_hw.
+using JointSigns = std::array<int, kAxes>;
+/// The hardware sign vector of the OROCOS KUKA361 configuration (the default).
+constexpr JointSigns kOrocosHardwareSigns = {-1, 1, 1, -1, 1, -1};
+/// Joints exactly as the hardware counts them (when robot::Kuka361 applies the signs instead).
+constexpr JointSigns kHardwareSigns = {1, 1, 1, 1, 1, 1};
 
 /// Hardware joint radians per encoder tick of `axis` (signed by the gear ratio).
 constexpr double rad_per_tick(std::size_t axis) {
   return kTwoPi / (kAxesParameters[axis].gear_ratio * kTicksPerMotorRev);
 }
 
-/// Model joint angle (rad) from encoder ticks.
-double joint_from_ticks(std::size_t axis, std::int32_t ticks);
-/// Encoder ticks (nearest) for a model joint angle (rad).
-std::int32_t ticks_from_joint(std::size_t axis, double q_rad);
-/// Drive reference (V, unclamped) for a model joint velocity (rad/s).
-double volts_from_velocity(std::size_t axis, double qd_rad_s);
-/// Model joint velocity (rad/s) that a drive reference (V) commands.
-double velocity_from_volts(std::size_t axis, double volts);
+/// Controller joint angle (rad) from encoder ticks.
+double joint_from_ticks(std::size_t axis, std::int32_t ticks, const JointSigns& s = kOrocosHardwareSigns);
+/// Encoder ticks (nearest) for a controller joint angle (rad).
+std::int32_t ticks_from_joint(std::size_t axis, double q_rad, const JointSigns& s = kOrocosHardwareSigns);
+/// Drive reference (V, unclamped) for a controller joint velocity (rad/s).
+double volts_from_velocity(std::size_t axis, double qd_rad_s, const JointSigns& s = kOrocosHardwareSigns);
+/// Controller joint velocity (rad/s) that a drive reference (V) commands.
+double velocity_from_volts(std::size_t axis, double volts, const JointSigns& s = kOrocosHardwareSigns);
 
 /// All six joints from an encoder sample.
-JointVec joints_from_ticks(const EncoderSample& sample);
+JointVec joints_from_ticks(const EncoderSample& sample, const JointSigns& s = kOrocosHardwareSigns);
 
 struct DriveCommand {
   AnalogVolts volts{};
@@ -75,6 +83,7 @@ struct DriveCommand {
 
 /// Volts for a model joint-velocity command: each joint limited to ±`velocity_limit_rad_s`,
 /// then each reference clamped to ±10 V. Non-finite inputs give 0 V on that axis.
-DriveCommand drive_command(const JointVec& qd_rad_s, double velocity_limit_rad_s = kVelocityLimitRadS);
+DriveCommand drive_command(const JointVec& qd_rad_s, double velocity_limit_rad_s = kVelocityLimitRadS,
+                           const JointSigns& s = kOrocosHardwareSigns);
 
 }  // namespace visforce::hal::kuka361

@@ -29,7 +29,7 @@ TEST(Kuka361Scaling, FactsTable) {
     EXPECT_EQ(kAxesParameters[i].drive_offset_v, off[i]);
     EXPECT_EQ(kAxesParameters[i].gear_ratio, n[i]);
     EXPECT_EQ(kAxesParameters[i].encoder_offset, enc[i]);
-    EXPECT_EQ(kAxesParameters[i].sign, s[i]);
+    EXPECT_EQ(kOrocosHardwareSigns[i], s[i]);
     EXPECT_LT(kAxesParameters[i].q_min_rad, 0.0);
     EXPECT_GT(kAxesParameters[i].q_max_rad, 0.0);
   }
@@ -49,6 +49,18 @@ TEST(Kuka361Scaling, HandComputedValues) {
   // axis 4: 1000 ticks below the offset, ratio 175, sign -1: +1000 * 2pi / (175 * 4096)
   EXPECT_NEAR(joint_from_ticks(3, 449784 - 1000), 1000.0 * 2.0 * kPi / (175.0 * 4096.0), 1e-15);
   for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(joint_from_ticks(i, kAxesParameters[i].encoder_offset), 0.0);
+}
+
+TEST(Kuka361Scaling, SignsAreAParameter) {
+  // Hardware signs give the joint as the encoder and gear count it; the OROCOS vector flips 1, 4, 6.
+  for (std::size_t i = 0; i < 6; ++i) {
+    const std::int32_t t = kAxesParameters[i].encoder_offset + 5000;
+    EXPECT_EQ(joint_from_ticks(i, t, kOrocosHardwareSigns), kOrocosHardwareSigns[i] * joint_from_ticks(i, t, kHardwareSigns));
+    EXPECT_NEAR(volts_from_velocity(i, 0.3, kHardwareSigns) - kAxesParameters[i].drive_offset_v,
+                kOrocosHardwareSigns[i] * (volts_from_velocity(i, 0.3) - kAxesParameters[i].drive_offset_v), 1e-15);
+  }
+  EXPECT_GT(joint_from_ticks(0, 1000004 + 4096, kHardwareSigns), 0.0);  // ratio +94: ticks up, joint up
+  EXPECT_LT(joint_from_ticks(1, 1000000 + 4096, kHardwareSigns), 0.0);  // ratio -103: the other way
 }
 
 TEST(Kuka361Scaling, RoundTrips) {
@@ -271,6 +283,7 @@ TEST(Kuka361Drives, JointLimitsBlockThenTrip) {
   Robot r;
   r.enable();
   // Joint 2 at its upper limit (1.2 rad): pushing further is zeroed, moving back is allowed.
+  // (Ranges: those of robot::kuka361_default_limits(), docs/kinematics.md.)
   r.encoders.sample.ticks[1] = ticks_from_joint(1, 1.2001);
   r.cmd = JointVec::Zero();
   r.cmd(1) = 0.3;
