@@ -300,8 +300,7 @@ std::optional<TimeUs> InProcessCanBus::next_event_us() const {
   if (!deliveries_.empty()) consider(deliveries_.begin()->first);
   for (const auto& n : nodes_) {
     if (!n->tx_.empty()) {
-      const TimeUs start = std::max(wire_free_us_, n->tx_.front().enqueued_us);
-      if (start > now_ || deliveries_.empty() || true) consider(std::max(start, now_));
+      consider(std::max({wire_free_us_, n->tx_.front().enqueued_us, now_}));
     }
     if (n->bus_off_ && n->restart_at_us_ != 0) consider(n->restart_at_us_);
   }

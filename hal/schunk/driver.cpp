@@ -75,7 +75,7 @@ void SchunkDriver::cycle(TimeUs now) {
 
 void SchunkDriver::request(TimeUs now) {
   if (phase_ != Phase::running) return;
-  if (ex_.active) close_exchange(now, true);
+  if (ex_.active) close_exchange();
   ex_ = Exchange{};
   if (port_.state() == CanBusState::bus_off) {
     finish_cycle(SchunkStatus::bus_off);
@@ -129,7 +129,7 @@ void SchunkDriver::poll(TimeUs now) {
       }
       break;
     case Phase::running:
-      if (ex_.active && now > ex_.deadline_us) close_exchange(now, false);
+      if (ex_.active && now > ex_.deadline_us) close_exchange();
       break;
     case Phase::resetting:
       if (phase_at_entry != Phase::resetting) break;  // entered in this poll: keep its status
@@ -212,7 +212,7 @@ void SchunkDriver::note_fault(SchunkStatus s) {
   if (ex_.first_fault == SchunkStatus::ok) ex_.first_fault = s;
 }
 
-void SchunkDriver::close_exchange(TimeUs, bool) {
+void SchunkDriver::close_exchange() {
   if (!ex_.active) return;
   ex_.active = false;
   SchunkStatus s = ex_.first_fault;

@@ -180,7 +180,7 @@ class SchunkDriver {
   void handle_running(const CanFrame& f);
   void handle_startup(const CanFrame& f);
   void note_fault(SchunkStatus s);
-  void close_exchange(TimeUs now, bool superseded);
+  void close_exchange();  // the reply did not complete: name the reason
   void finish_cycle(SchunkStatus s);
   void publish(const GaugeReading& reading, TimeUs stamp_us, TimeUs now);
   void send_startup_request(TimeUs now);
