@@ -1,0 +1,249 @@
+#include "plant/contact.hpp"
+
+#include <numbers>
+#include <stdexcept>
+
+namespace visforce::emu {
+
+// ---- LateralContact ------------------------------------------------------------------------
+
+LateralContact::LateralContact(const Contour& contour, double radius, double compliance,
+                               double friction)
+    : contour_(&contour), r_(radius), kinv_(compliance), mu_(friction) {
+  if (!(radius > 0.0) || !(compliance > 0.0) || friction < 0.0) {
+    throw std::invalid_argument("LateralContact: need radius > 0, compliance > 0, friction >= 0");
+  }
+}
+
+void LateralContact::reset() {
+  was_in_contact_ = false;
+  hint_ = ClosestHint{};
+}
+
+LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
+  LateralContactResult res;
+  const ContourPoint cp = contour_->closest(centre_nominal, &hint_);
+  res.contact = cp;
+  if (cp.distance >= r_) {  // the nominal disc does not reach the contour
+    was_in_contact_ = false;
+    res.centre_actual = centre_nominal;
+    return res;
+  }
+  // Frictionless position: the disc pushed back along the distance gradient until it touches.
+  const Vec2 n0 = cp.normal;
+  const Vec2 t0(-n0.y(), n0.x());
+  const Vec2 c0 = cp.point + r_ * n0;
+  const double compression = r_ - cp.distance;  // mm, along n0
+  // Friction: the tangential offset of the stuck disc from c0, limited to μ·F_n·k_inv.
+  double e_t = 0.0;
+  res.sliding = mu_ == 0.0;
+  if (was_in_contact_ && mu_ > 0.0) {
+    const double trial = (prev_actual_ - c0).dot(t0);
+    const double limit = mu_ * compression;
+    if (std::abs(trial) <= limit) {
+      e_t = trial;
+    } else {
+      e_t = std::copysign(limit, trial);
+      res.sliding = true;
+    }
+  }
+  Vec2 c_act = c0;
+  ContourPoint ca = cp;
+  if (e_t != 0.0) {
+    // Move along the tool-centre path: step along the tangent, then re-project onto the path.
+    ca = contour_->closest(c0 + e_t * t0, &hint_);
+    c_act = ca.point + r_ * ca.normal;
+  }
+  res.in_contact = true;
+  res.centre_actual = c_act;
+  res.force = (c_act - centre_nominal) / kinv_;  // the probe spring, on the robot
+  res.contact = ca;
+  res.contact.distance = 0.0;
+  res.normal_force = res.force.dot(ca.normal);
+  res.tangential_force = res.force.dot(Vec2(-ca.normal.y(), ca.normal.x()));
+  was_in_contact_ = true;
+  prev_actual_ = c_act;
+  return res;
+}
+
+// ---- StickSlip -----------------------------------------------------------------------------
+
+Vec3 StickSlip::step(const Vec3& displacement, const Vec3& normal, double fn) {
+  if (!(fn > 0.0)) {
+    reset();
+    return Vec3::Zero();
+  }
+  const Vec3 n = normal.normalized();
+  Vec3 e = e_ - (displacement - n * n.dot(displacement));
+  e -= n * n.dot(e);
+  const double limit = mu_ * fn * kinv_;
+  const double len = e.norm();
+  sliding_ = len > limit;
+  if (sliding_) e *= limit / len;
+  e_ = e;
+  return e / kinv_;
+}
+
+// ---- PrismContact --------------------------------------------------------------------------
+
+PrismContact::PrismContact(const Workpiece& workpiece, const Pose& T_abs_wp,
+                           const ToolParams& tool, bool table)
+    : wp_(&workpiece),
+      T_abs_wp_(T_abs_wp),
+      T_wp_abs_(T_abs_wp.inverse()),
+      tool_(tool),
+      table_(table),
+      lateral_(workpiece.outline, tool.radius, tool.compliance, tool.friction),
+      vertical_friction_(tool.compliance, tool.friction) {}
+
+void PrismContact::reset() {
+  lateral_.reset();
+  vertical_friction_.reset();
+  on_top_ = false;
+  have_prev_ = false;
+}
+
+ContactOutput PrismContact::step(const Pose& T_abs_tool_nominal) {
+  ContactOutput out;
+  const Vec3 c = T_wp_abs_ * T_abs_tool_nominal.translation();
+  const double zb = c.z();
+  const double h = wp_->height;
+  Vec3 F = Vec3::Zero(), M = Vec3::Zero(), defl = Vec3::Zero();
+
+  if (zb >= h) on_top_ = true;
+  double support = -std::numeric_limits<double>::infinity();  // z of the supporting surface
+  if (zb < h && on_top_) {
+    // Still over the top face? (any part of the disc over the outline)
+    if (wp_->outline.signed_distance(c.head<2>()) < tool_.radius) {
+      support = h;
+    } else {
+      on_top_ = false;
+    }
+  }
+  if (!on_top_) {
+    if (h > 0.0 && zb < h) {
+      const LateralContactResult lat = lateral_.step(c.head<2>());
+      out.planar = lat;
+      if (lat.in_contact) {
+        out.lateral = true;
+        out.normal_force = lat.normal_force;
+        defl.head<2>() = lat.centre_actual - c.head<2>();
+        const Vec3 f(lat.force.x(), lat.force.y(), 0.0);
+        // The wall touches the tool along its height overlap; the resultant acts at mid-height.
+        const double z_mid = 0.5 * (std::max(zb, 0.0) + h);
+        const Vec3 p(lat.contact.point.x(), lat.contact.point.y(), z_mid);
+        F += f;
+        M += (p - (c + defl)).cross(f);
+      }
+    } else {
+      lateral_.reset();
+    }
+    if (table_) support = 0.0;
+  } else {
+    lateral_.reset();
+  }
+
+  const double pen = support - zb;
+  if (pen > 0.0) {
+    const double fz = tool_.axial_stiffness * pen;
+    const Vec3 disp = have_prev_ ? Vec3(c - prev_nominal_wp_) : Vec3::Zero();
+    const Vec3 ft = vertical_friction_.step(disp, Vec3::UnitZ(), fz);
+    F += Vec3(0.0, 0.0, fz) + ft;
+    defl.z() += pen;  // the axial spring: the face rests on the surface
+    defl += vertical_friction_.deflection();
+    out.vertical = true;
+    out.penetration = pen;
+  } else {
+    vertical_friction_.reset();
+  }
+  prev_nominal_wp_ = c;
+  have_prev_ = true;
+
+  const Mat3 R = T_abs_wp_.linear();
+  out.W_abs.head<3>() = R * F;
+  out.W_abs.tail<3>() = R * M;
+  out.deflection_abs = R * defl;
+  out.T_abs_tool_actual = T_abs_tool_nominal;
+  out.T_abs_tool_actual.translation() += out.deflection_abs;
+  return out;
+}
+
+// ---- DoorContact ---------------------------------------------------------------------------
+
+DoorContact::DoorContact(const DoorSurface& door, const Pose& T_abs_door, const ToolParams& tool,
+                         double normal_stiffness)
+    : door_(&door),
+      T_abs_door_(T_abs_door),
+      T_door_abs_(T_abs_door.inverse()),
+      tool_(tool),
+      k_area_(normal_stiffness / (std::numbers::pi * tool.face_radius * tool.face_radius)),
+      friction_(tool.compliance, tool.friction) {
+  if (!(tool.face_radius > 0.0) || !(normal_stiffness > 0.0)) {
+    throw std::invalid_argument("DoorContact: need face_radius > 0 and normal_stiffness > 0");
+  }
+}
+
+void DoorContact::reset() {
+  friction_.reset();
+  have_prev_ = false;
+}
+
+ContactOutput DoorContact::step(const Pose& T_abs_tool_nominal) {
+  ContactOutput out;
+  out.T_abs_tool_actual = T_abs_tool_nominal;
+  const Pose T = T_door_abs_ * T_abs_tool_nominal;
+  const Vec3 c = T.translation();
+  const Vec3 ex = T.linear().col(0), ey = T.linear().col(1);
+  const double rf = tool_.face_radius;
+  Vec3 F = Vec3::Zero(), M = Vec3::Zero();
+  double max_pen = 0.0;
+  const double sd_centre = door_->outline().signed_distance(door_->unroll(c));
+  const bool reachable = door_->depth(c) > -rf - 1.0 && sd_centre < rf + 1.0;
+  const bool check_each = sd_centre > -rf - 1.0;
+  if (reachable) {
+    constexpr double kTwoPi = 2.0 * std::numbers::pi;
+    for (int i = 0; i < kRings; ++i) {
+      const double r0 = rf * i / kRings, r1 = rf * (i + 1) / kRings;
+      const double rho = 0.5 * (r0 + r1);
+      const double area = std::numbers::pi * (r1 * r1 - r0 * r0) / kSpokes;
+      for (int j = 0; j < kSpokes; ++j) {
+        const double phi = kTwoPi * (j + 0.5) / kSpokes;
+        const Vec3 p = c + rho * (std::cos(phi) * ex + std::sin(phi) * ey);
+        const double d = door_->depth(p);
+        if (d <= 0.0) continue;
+        if (check_each && door_->outline().signed_distance(door_->unroll(p)) >= 0.0) continue;
+        const Vec3 n = Vec3(0.0, p.y(), p.z() + door_->radius()).normalized();
+        const Vec3 f = k_area_ * d * area * n;
+        F += f;
+        M += (p - c).cross(f);
+        max_pen = std::max(max_pen, d);
+      }
+    }
+  }
+  const double fn = F.norm();
+  const Vec3 n_c = fn > 0.0 ? Vec3(F / fn) : Vec3::UnitZ();
+  const Vec3 disp = have_prev_ ? Vec3(c - prev_nominal_) : Vec3::Zero();
+  const Vec3 ft = friction_.step(disp, n_c, fn);
+  const Vec3 e = friction_.deflection();
+  // Moment about the actual (deflected) tool centre c + e; friction acts in the face plane.
+  M -= e.cross(F);
+  F += ft;
+  prev_nominal_ = c;
+  have_prev_ = true;
+  out.vertical = fn > 0.0;
+  out.penetration = max_pen;
+  const Mat3 R = T_abs_door_.linear();
+  out.W_abs.head<3>() = R * F;
+  out.W_abs.tail<3>() = R * M;
+  out.deflection_abs = R * e;
+  out.T_abs_tool_actual.translation() += out.deflection_abs;
+  return out;
+}
+
+Pose camera_pose_under_load(const Pose& T_abs_cam_fk, const Vec3& F_abs, double k_cam) {
+  Pose T = T_abs_cam_fk;
+  T.translation() += F_abs / k_cam;
+  return T;
+}
+
+}  // namespace visforce::emu

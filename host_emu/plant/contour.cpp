@@ -1,0 +1,564 @@
+#include "plant/contour.hpp"
+
+#include <algorithm>
+#include <array>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace visforce::emu {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kJoinTolerance = 1e-6;  // mm
+
+// 8-point Gauss-Legendre nodes and weights on [-1, 1].
+constexpr std::array<double, 8> kGlX = {-0.9602898564975363, -0.7966664774136267,
+                                        -0.5255324099163290, -0.1834346424956498,
+                                        0.1834346424956498,  0.5255324099163290,
+                                        0.7966664774136267,  0.9602898564975363};
+constexpr std::array<double, 8> kGlW = {0.1012285362903763, 0.2223810344533745,
+                                        0.3137066458778873, 0.3626837833783620,
+                                        0.3626837833783620, 0.3137066458778873,
+                                        0.2223810344533745, 0.1012285362903763};
+
+template <class F>
+double gauss_legendre(const F& f, double a, double b) {
+  const double h = 0.5 * (b - a), m = 0.5 * (a + b);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < kGlX.size(); ++i) sum += kGlW[i] * f(m + h * kGlX[i]);
+  return sum * h;
+}
+
+double wrap_0_2pi(double a) {
+  a = std::fmod(a, kTwoPi);
+  return a < 0.0 ? a + kTwoPi : a;
+}
+
+Vec2 right_normal(const Vec2& t) { return Vec2(t.y(), -t.x()); }
+
+}  // namespace
+
+// ---- Contour -------------------------------------------------------------------------------
+
+Contour::Contour(std::vector<std::unique_ptr<Segment>> segments) {
+  for (auto& seg : segments) segments_.push_back(std::move(seg));
+  if (segments_.empty()) throw std::invalid_argument("Contour: no segments");
+  const std::size_t n = segments_.size();
+  starts_.resize(n);
+  turns_.resize(n);
+  seg_lo_.resize(n);
+  seg_hi_.resize(n);
+  double s = 0.0;
+  lo_ = Vec2::Constant(std::numeric_limits<double>::infinity());
+  hi_ = -lo_;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Segment& seg = *segments_[i];
+    if (!(seg.length() > 0.0)) throw std::invalid_argument("Contour: segment of zero length");
+    starts_[i] = s;
+    s += seg.length();
+    seg.bounds(seg_lo_[i], seg_hi_[i]);
+    lo_ = lo_.cwiseMin(seg_lo_[i]);
+    hi_ = hi_.cwiseMax(seg_hi_[i]);
+    const Segment& prev = *segments_[(i + n - 1) % n];
+    Vec2 p_end, t_end, p_start, t_start;
+    double k;
+    prev.eval(prev.param_end(), p_end, t_end, k);
+    seg.eval(seg.param_begin(), p_start, t_start, k);
+    if ((p_end - p_start).norm() > kJoinTolerance) {
+      throw std::invalid_argument("Contour: segment " + std::to_string(i) +
+                                  " does not start where the previous one ends (gap " +
+                                  std::to_string((p_end - p_start).norm()) + " mm)");
+    }
+    const double turn = std::atan2(t_end.x() * t_start.y() - t_end.y() * t_start.x(),
+                                   t_end.dot(t_start));
+    turns_[i] = std::abs(turn) < kSmoothJointTolerance ? 0.0 : turn;
+  }
+  total_length_ = s;
+}
+
+Contour::Foot Contour::nearest(const Vec2& q, ClosestHint* hint) const {
+  Foot best{-1, 0.0, std::numeric_limits<double>::infinity()};
+  const int n = segment_count();
+  auto try_segment = [&](int i, double h) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    const Vec2 gap = (seg_lo_[k] - q).cwiseMax(q - seg_hi_[k]).cwiseMax(Vec2::Zero());
+    if (gap.squaredNorm() >= best.dist2) return;
+    double d2;
+    const double tau = segments_[k]->foot(q, h, d2);
+    if (d2 < best.dist2) best = Foot{i, tau, d2};
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const int first = (hint != nullptr && hint->segment >= 0 && hint->segment < n) ? hint->segment : -1;
+  if (first >= 0) try_segment(first, hint->param);
+  for (int i = 0; i < n; ++i) {
+    if (i != first) try_segment(i, nan);
+  }
+  if (hint != nullptr) {
+    hint->segment = best.segment;
+    hint->param = best.param;
+  }
+  return best;
+}
+
+double Contour::sign_and_normal(const Vec2& q, const Foot& f, const Vec2& p, const Vec2& t,
+                                Vec2& normal, bool& vertex, int& vertex_segment) const {
+  const int n = segment_count();
+  const Segment& seg = *segments_[static_cast<std::size_t>(f.segment)];
+  vertex = false;
+  vertex_segment = f.segment;
+  if (f.param <= seg.param_begin() && turns_[static_cast<std::size_t>(f.segment)] != 0.0) {
+    vertex = true;
+  } else if (f.param >= seg.param_end() &&
+             turns_[static_cast<std::size_t>((f.segment + 1) % n)] != 0.0) {
+    vertex = true;
+    vertex_segment = (f.segment + 1) % n;
+  }
+  const double dist = std::sqrt(f.dist2);
+  const Vec2 diff = q - p;
+  if (!vertex) {
+    normal = right_normal(t);
+    return diff.dot(normal) >= 0.0 ? dist : -dist;
+  }
+  // Vertex: the sign comes from the pseudo-normal (sum of the two one-sided normals); the
+  // gradient of the distance points along q - v.
+  const Segment& before = *segments_[static_cast<std::size_t>((vertex_segment + n - 1) % n)];
+  const Segment& after = *segments_[static_cast<std::size_t>(vertex_segment)];
+  Vec2 pb, tb, pa, ta;
+  double k;
+  before.eval(before.param_end(), pb, tb, k);
+  after.eval(after.param_begin(), pa, ta, k);
+  Vec2 pseudo = right_normal(tb) + right_normal(ta);
+  if (pseudo.squaredNorm() < 1e-24) pseudo = right_normal(ta);
+  const double sign = diff.dot(pseudo) >= 0.0 ? 1.0 : -1.0;
+  if (dist > 0.0) {
+    normal = sign * diff / dist;
+  } else {
+    normal = pseudo.normalized();
+  }
+  return sign * dist;
+}
+
+double Contour::signed_distance(const Vec2& q, ClosestHint* hint, Vec2* gradient) const {
+  const Foot f = nearest(q, hint);
+  Vec2 p, t, normal;
+  double k;
+  segments_[static_cast<std::size_t>(f.segment)]->eval(f.param, p, t, k);
+  bool vertex;
+  int vseg;
+  const double d = sign_and_normal(q, f, p, t, normal, vertex, vseg);
+  if (gradient != nullptr) *gradient = normal;
+  return d;
+}
+
+ContourPoint Contour::closest(const Vec2& q, ClosestHint* hint) const {
+  const Foot f = nearest(q, hint);
+  const Segment& seg = *segments_[static_cast<std::size_t>(f.segment)];
+  ContourPoint cp;
+  seg.eval(f.param, cp.point, cp.tangent, cp.curvature);
+  int vseg;
+  cp.distance = sign_and_normal(q, f, cp.point, cp.tangent, cp.normal, cp.vertex, vseg);
+  cp.segment = f.segment;
+  if (cp.vertex) {
+    cp.segment = vseg;
+    cp.s = starts_[static_cast<std::size_t>(vseg)];
+    cp.tangent = Vec2(-cp.normal.y(), cp.normal.x());
+    cp.curvature = turns_[static_cast<std::size_t>(vseg)] > 0.0
+                       ? std::numeric_limits<double>::infinity()
+                       : -std::numeric_limits<double>::infinity();
+  } else {
+    cp.s = starts_[static_cast<std::size_t>(f.segment)] + seg.arc_of_param(f.param);
+  }
+  cp.theta = std::atan2(cp.tangent.y(), cp.tangent.x());
+  return cp;
+}
+
+ContourPoint Contour::at_arc_length(double s) const {
+  s = std::fmod(s, total_length_);
+  if (s < 0.0) s += total_length_;
+  const auto it = std::upper_bound(starts_.begin(), starts_.end(), s);
+  const std::size_t i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, (it - starts_.begin()) - 1));
+  const Segment& seg = *segments_[i];
+  ContourPoint cp;
+  seg.eval(seg.param_of_arc(s - starts_[i]), cp.point, cp.tangent, cp.curvature);
+  cp.normal = right_normal(cp.tangent);
+  cp.s = s;
+  cp.theta = std::atan2(cp.tangent.y(), cp.tangent.x());
+  cp.segment = static_cast<int>(i);
+  cp.vertex = (s == starts_[i]) && turns_[i] != 0.0;
+  return cp;
+}
+
+// ---- LineSegment ---------------------------------------------------------------------------
+
+LineSegment::LineSegment(const Vec2& a, const Vec2& b) : a_(a), length_((b - a).norm()) {
+  if (!(length_ > 0.0)) throw std::invalid_argument("LineSegment: zero length");
+  dir_ = (b - a) / length_;
+}
+
+void LineSegment::eval(double tau, Vec2& p, Vec2& t, double& curvature) const {
+  tau = std::clamp(tau, 0.0, length_);
+  p = a_ + tau * dir_;
+  t = dir_;
+  curvature = 0.0;
+}
+
+double LineSegment::foot(const Vec2& q, double /*hint*/, double& dist2) const {
+  const double u = std::clamp((q - a_).dot(dir_), 0.0, length_);
+  dist2 = (q - (a_ + u * dir_)).squaredNorm();
+  return u;
+}
+
+void LineSegment::bounds(Vec2& lo, Vec2& hi) const {
+  const Vec2 b = a_ + length_ * dir_;
+  lo = a_.cwiseMin(b);
+  hi = a_.cwiseMax(b);
+}
+
+// ---- ArcSegment ----------------------------------------------------------------------------
+
+ArcSegment::ArcSegment(const Vec2& centre, double radius, double phi0, double sweep)
+    : centre_(centre), radius_(radius), phi0_(phi0), sweep_(sweep), sign_(sweep >= 0 ? 1.0 : -1.0) {
+  if (!(radius > 0.0) || sweep == 0.0 || std::abs(sweep) > kTwoPi + 1e-12) {
+    throw std::invalid_argument("ArcSegment: need radius > 0 and 0 < |sweep| <= 2π");
+  }
+}
+
+void ArcSegment::eval(double tau, Vec2& p, Vec2& t, double& curvature) const {
+  tau = std::clamp(tau, 0.0, length());
+  const double phi = phi0_ + sign_ * tau / radius_;
+  const double c = std::cos(phi), s = std::sin(phi);
+  p = centre_ + radius_ * Vec2(c, s);
+  t = sign_ * Vec2(-s, c);
+  curvature = sign_ / radius_;
+}
+
+double ArcSegment::foot(const Vec2& q, double /*hint*/, double& dist2) const {
+  const Vec2 d = q - centre_;
+  const double rq = d.norm();
+  const double sweep = std::abs(sweep_);
+  if (rq > 0.0) {
+    const double delta = wrap_0_2pi(sign_ * (std::atan2(d.y(), d.x()) - phi0_));
+    if (delta <= sweep) {
+      dist2 = (rq - radius_) * (rq - radius_);
+      return delta * radius_;
+    }
+  }
+  // Outside the sweep (or at the centre): one of the end points.
+  Vec2 p0, p1, t;
+  double k;
+  eval(0.0, p0, t, k);
+  eval(length(), p1, t, k);
+  const double d0 = (q - p0).squaredNorm(), d1 = (q - p1).squaredNorm();
+  if (d0 <= d1) {
+    dist2 = d0;
+    return 0.0;
+  }
+  dist2 = d1;
+  return length();
+}
+
+void ArcSegment::bounds(Vec2& lo, Vec2& hi) const {
+  Vec2 p, t;
+  double k;
+  eval(0.0, p, t, k);
+  lo = hi = p;
+  eval(length(), p, t, k);
+  lo = lo.cwiseMin(p);
+  hi = hi.cwiseMax(p);
+  for (int quadrant = 0; quadrant < 4; ++quadrant) {
+    const double ang = quadrant * 0.5 * kPi;
+    if (wrap_0_2pi(sign_ * (ang - phi0_)) <= std::abs(sweep_)) {
+      p = centre_ + radius_ * Vec2(std::cos(ang), std::sin(ang));
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+}
+
+// ---- SineOffsetSegment ---------------------------------------------------------------------
+
+SineOffsetSegment::SineOffsetSegment(double amplitude, double period, double tool_radius,
+                                     double x0, double x1)
+    : a_(amplitude), k_(kTwoPi / period), r_(tool_radius), x0_(x0), x1_(x1) {
+  if (!(period > 0.0) || !(x1 > x0) || amplitude < 0.0 || tool_radius < 0.0) {
+    throw std::invalid_argument("SineOffsetSegment: bad parameters");
+  }
+  const double kappa_max = a_ * k_ * k_;  // at the extremes of the sine, where c' = (1, 0)
+  if (r_ * kappa_max >= 1.0) {
+    throw std::invalid_argument("SineOffsetSegment: tool radius exceeds the path's radius of curvature");
+  }
+  reach_ = kappa_max > 0.0 ? 1.0 / kappa_max : std::numeric_limits<double>::infinity();
+  const int cells = std::max(1, static_cast<int>(std::ceil((x1 - x0) / (period / 64.0))));
+  cell_w_ = (x1 - x0) / cells;
+  cell_s_.resize(static_cast<std::size_t>(cells) + 1);
+  cell_s_[0] = 0.0;
+  auto speed = [this](double x) {
+    const double slope = a_ * k_ * std::cos(k_ * x);
+    return std::sqrt(1.0 + slope * slope);
+  };
+  for (int i = 0; i < cells; ++i) {
+    const double a = x0 + i * cell_w_;
+    cell_s_[static_cast<std::size_t>(i) + 1] =
+        cell_s_[static_cast<std::size_t>(i)] + gauss_legendre(speed, a, a + cell_w_);
+  }
+  length_ = arc_of_param(x1_);
+}
+
+Vec2 SineOffsetSegment::path_point(double x) const { return Vec2(x, a_ * std::sin(k_ * x)); }
+
+double SineOffsetSegment::path_curvature(double x) const {
+  const double slope = a_ * k_ * std::cos(k_ * x);
+  const double w2 = 1.0 + slope * slope;
+  return -a_ * k_ * k_ * std::sin(k_ * x) / (w2 * std::sqrt(w2));
+}
+
+void SineOffsetSegment::eval(double x, Vec2& p, Vec2& t, double& curvature) const {
+  x = std::clamp(x, x0_, x1_);
+  const double sn = std::sin(k_ * x), cs = std::cos(k_ * x);
+  const double slope = a_ * k_ * cs;
+  const double w = std::sqrt(1.0 + slope * slope);
+  t = Vec2(1.0, slope) / w;
+  const Vec2 n_left(-t.y(), t.x());
+  p = Vec2(x, a_ * sn) + r_ * n_left;
+  const double kc = -a_ * k_ * k_ * sn / (w * w * w);
+  curvature = kc / (1.0 - r_ * kc);  // offset of a curve towards its centre of curvature
+}
+
+double SineOffsetSegment::path_arc(double x) const {
+  x = std::clamp(x, x0_, x1_);
+  const std::size_t cells = cell_s_.size() - 1;
+  std::size_t i = static_cast<std::size_t>(std::floor((x - x0_) / cell_w_));
+  if (i >= cells) i = cells - 1;
+  const double a = x0_ + static_cast<double>(i) * cell_w_;
+  auto speed = [this](double xx) {
+    const double slope = a_ * k_ * std::cos(k_ * xx);
+    return std::sqrt(1.0 + slope * slope);
+  };
+  return cell_s_[i] + gauss_legendre(speed, a, x);
+}
+
+double SineOffsetSegment::arc_of_param(double x) const {
+  x = std::clamp(x, x0_, x1_);
+  // ds_e = ds_c - r dθ: the edge is shorter than the path where the path turns left.
+  const double theta = std::atan(a_ * k_ * std::cos(k_ * x));
+  const double theta0 = std::atan(a_ * k_ * std::cos(k_ * x0_));
+  return path_arc(x) - r_ * (theta - theta0);
+}
+
+double SineOffsetSegment::param_of_arc(double u) const {
+  u = std::clamp(u, 0.0, length_);
+  double x = x0_ + (x1_ - x0_) * u / length_;
+  for (int it = 0; it < 60; ++it) {
+    const double slope = a_ * k_ * std::cos(k_ * x);
+    const double w = std::sqrt(1.0 + slope * slope);
+    const double speed = w * (1.0 - r_ * path_curvature(x));
+    const double dx = (u - arc_of_param(x)) / speed;
+    x = std::clamp(x + dx, x0_, x1_);
+    if (std::abs(dx) < 1e-13 * (1.0 + std::abs(x))) break;
+  }
+  return x;
+}
+
+// Safeguarded Newton for the foot of q on the path c within [lo, hi] (g'(x) = (c - q)·c').
+double SineOffsetSegment::newton_foot(const Vec2& q, double x, double lo, double hi,
+                                      bool& ok) const {
+  ok = false;
+  for (int it = 0; it < 50; ++it) {
+    const double sn = std::sin(k_ * x), cs = std::cos(k_ * x);
+    const double dy = a_ * sn - q.y();
+    const double slope = a_ * k_ * cs;
+    const double g1 = (x - q.x()) + dy * slope;
+    const double g2 = 1.0 + slope * slope - dy * a_ * k_ * k_ * sn;
+    if (g1 > 0.0) hi = std::min(hi, x);
+    if (g1 < 0.0) lo = std::max(lo, x);
+    double xn = g2 > 0.0 ? x - g1 / g2 : 0.5 * (lo + hi);
+    if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
+    const double step = std::abs(xn - x);
+    x = xn;
+    if (step < 1e-12 * (1.0 + std::abs(x)) || hi - lo < 1e-12 * (1.0 + std::abs(x))) {
+      ok = true;
+      break;
+    }
+  }
+  return x;
+}
+
+double SineOffsetSegment::foot(const Vec2& q, double hint, double& dist2) const {
+  auto finish = [&](double x) {
+    Vec2 p, t;
+    double k;
+    eval(x, p, t, k);
+    dist2 = (q - p).squaredNorm();
+    return x;
+  };
+  auto interior_ok = [&](double x) {
+    return x > x0_ && x < x1_ && (q - path_point(x)).norm() < 0.999 * reach_;
+  };
+  // Warm start from the previous answer: accepted when the converged foot lies within the
+  // path's reach (where the foot is unique), else the global search below decides.
+  if (std::isfinite(hint)) {
+    const double h = std::clamp(hint, x0_, x1_);
+    const double win = 0.25 / k_ * kTwoPi;  // a quarter period either side
+    bool ok;
+    const double x = newton_foot(q, h, std::max(x0_, h - win), std::min(x1_, h + win), ok);
+    if (ok && interior_ok(x)) return finish(x);
+  }
+  // Global: the foot lies within D0 = |q - c(clamp(q.x))| of q.x; sample that interval, then
+  // refine the best sample.
+  const double xc = std::clamp(q.x(), x0_, x1_);
+  const double d0 = (q - path_point(xc)).norm();
+  const double lo = std::max(x0_, q.x() - d0), hi = std::min(x1_, q.x() + d0);
+  const double period = kTwoPi / k_;
+  const int n = std::clamp(static_cast<int>(std::ceil((hi - lo) / (period / 48.0))), 1, 4096);
+  const double step = (hi - lo) / n;
+  double best_x = xc, best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= n; ++i) {
+    const double x = lo + i * step;
+    const double d = (q - path_point(x)).squaredNorm();
+    if (d < best) {
+      best = d;
+      best_x = x;
+    }
+  }
+  bool ok;
+  double x = newton_foot(q, best_x, std::max(x0_, best_x - step), std::min(x1_, best_x + step), ok);
+  // The ends of the segment are candidates too (the foot may be clamped).
+  x = std::clamp(x, x0_, x1_);
+  double d_x;
+  finish(x);
+  d_x = dist2;
+  double d_a, d_b;
+  finish(x0_);
+  d_a = dist2;
+  finish(x1_);
+  d_b = dist2;
+  if (d_a < d_x && d_a <= d_b) return finish(x0_);
+  if (d_b < d_x) return finish(x1_);
+  return finish(x);
+}
+
+void SineOffsetSegment::bounds(Vec2& lo, Vec2& hi) const {
+  // e = c + r·n_L with n_L = (-slope, 1)/w: |e_x - x| <= r and y in [-A, A + r].
+  lo = Vec2(x0_ - r_, -a_);
+  hi = Vec2(x1_ + r_, a_ + r_);
+}
+
+// ---- EllipseSegment ------------------------------------------------------------------------
+
+EllipseSegment::EllipseSegment(const Vec2& centre, double a, double b, double phi)
+    : c_(centre), a_(a), b_(b), phi_(phi) {
+  if (!(a > 0.0) || !(b > 0.0)) throw std::invalid_argument("EllipseSegment: need a, b > 0");
+  const int cells = 128;
+  cell_w_ = kTwoPi / cells;
+  cell_s_.resize(cells + 1);
+  cell_s_[0] = 0.0;
+  auto speed = [this](double t) { return std::hypot(a_ * std::sin(t), b_ * std::cos(t)); };
+  for (int i = 0; i < cells; ++i) {
+    cell_s_[static_cast<std::size_t>(i) + 1] =
+        cell_s_[static_cast<std::size_t>(i)] + gauss_legendre(speed, i * cell_w_, (i + 1) * cell_w_);
+  }
+  length_ = cell_s_.back();
+}
+
+double EllipseSegment::param_end() const { return kTwoPi; }
+
+void EllipseSegment::eval(double t, Vec2& p, Vec2& tan, double& curvature) const {
+  t = std::clamp(t, 0.0, kTwoPi);
+  const double cs = std::cos(t), sn = std::sin(t);
+  const double cp = std::cos(phi_), sp = std::sin(phi_);
+  const Vec2 local(a_ * cs, b_ * sn), dlocal(-a_ * sn, b_ * cs);
+  p = c_ + Vec2(cp * local.x() - sp * local.y(), sp * local.x() + cp * local.y());
+  const Vec2 d(cp * dlocal.x() - sp * dlocal.y(), sp * dlocal.x() + cp * dlocal.y());
+  const double speed = d.norm();
+  tan = d / speed;
+  curvature = a_ * b_ / (speed * speed * speed);
+}
+
+double EllipseSegment::arc_of_param(double t) const {
+  t = std::clamp(t, 0.0, kTwoPi);
+  const std::size_t cells = cell_s_.size() - 1;
+  std::size_t i = static_cast<std::size_t>(std::floor(t / cell_w_));
+  if (i >= cells) i = cells - 1;
+  auto speed = [this](double x) { return std::hypot(a_ * std::sin(x), b_ * std::cos(x)); };
+  return cell_s_[i] + gauss_legendre(speed, static_cast<double>(i) * cell_w_, t);
+}
+
+double EllipseSegment::param_of_arc(double u) const {
+  u = std::clamp(u, 0.0, length_);
+  double t = kTwoPi * u / length_;
+  for (int it = 0; it < 60; ++it) {
+    const double speed = std::hypot(a_ * std::sin(t), b_ * std::cos(t));
+    const double dt = (u - arc_of_param(t)) / speed;
+    t = std::clamp(t + dt, 0.0, kTwoPi);
+    if (std::abs(dt) < 1e-14) break;
+  }
+  return t;
+}
+
+namespace {
+
+// Eberly's robust bisection for the closest point of an axis-aligned ellipse with semi-axes
+// e0 >= e1 > 0 to a point (y0, y1) in the first quadrant; returns the point (x0, x1).
+Vec2 ellipse_foot_first_quadrant(double e0, double e1, double y0, double y1) {
+  if (y1 > 0.0) {
+    if (y0 > 0.0) {
+      const double z0 = y0 / e0, z1 = y1 / e1;
+      double g = z0 * z0 + z1 * z1 - 1.0;
+      if (g == 0.0) return Vec2(y0, y1);
+      const double r0 = (e0 / e1) * (e0 / e1);
+      const double n0 = r0 * z0;
+      double s0 = z1 - 1.0;
+      double s1 = g < 0.0 ? 0.0 : std::hypot(n0, z1) - 1.0;
+      double s = 0.0;
+      for (int i = 0; i < 200; ++i) {
+        s = 0.5 * (s0 + s1);
+        if (s == s0 || s == s1) break;
+        const double ratio0 = n0 / (s + r0), ratio1 = z1 / (s + 1.0);
+        g = ratio0 * ratio0 + ratio1 * ratio1 - 1.0;
+        if (g > 0.0) {
+          s0 = s;
+        } else if (g < 0.0) {
+          s1 = s;
+        } else {
+          break;
+        }
+      }
+      return Vec2(r0 * y0 / (s + r0), y1 / (s + 1.0));
+    }
+    return Vec2(0.0, e1);
+  }
+  const double numer0 = e0 * y0, denom0 = e0 * e0 - e1 * e1;
+  if (numer0 < denom0) {
+    const double xde0 = numer0 / denom0;
+    return Vec2(e0 * xde0, e1 * std::sqrt(std::max(0.0, 1.0 - xde0 * xde0)));
+  }
+  return Vec2(e0, 0.0);
+}
+
+}  // namespace
+
+double EllipseSegment::foot(const Vec2& q, double /*hint*/, double& dist2) const {
+  const double cp = std::cos(phi_), sp = std::sin(phi_);
+  const Vec2 d = q - c_;
+  const double lx = cp * d.x() + sp * d.y(), ly = -sp * d.x() + cp * d.y();
+  const bool swap = b_ > a_;
+  const double e0 = swap ? b_ : a_, e1 = swap ? a_ : b_;
+  const double y0 = swap ? ly : lx, y1 = swap ? lx : ly;
+  const Vec2 f = ellipse_foot_first_quadrant(e0, e1, std::abs(y0), std::abs(y1));
+  const double fx0 = std::copysign(f.x(), y0), fx1 = std::copysign(f.y(), y1);
+  const double fx = swap ? fx1 : fx0, fy = swap ? fx0 : fx1;  // local (a, b) axes
+  dist2 = (fx - lx) * (fx - lx) + (fy - ly) * (fy - ly);
+  return wrap_0_2pi(std::atan2(fy / b_, fx / a_));
+}
+
+void EllipseSegment::bounds(Vec2& lo, Vec2& hi) const {
+  const double cp = std::cos(phi_), sp = std::sin(phi_);
+  const Vec2 half(std::hypot(a_ * cp, b_ * sp), std::hypot(a_ * sp, b_ * cp));
+  lo = c_ - half;
+  hi = c_ + half;
+}
+
+}  // namespace visforce::emu
