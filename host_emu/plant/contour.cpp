@@ -79,16 +79,16 @@ Contour::Contour(std::vector<std::unique_ptr<Segment>> segments) {
   total_length_ = s;
 }
 
-Contour::Foot Contour::nearest(const Vec2& q, ClosestHint* hint) const {
-  Foot best{-1, 0.0, std::numeric_limits<double>::infinity()};
+Contour::Nearest Contour::nearest(const Vec2& q, ClosestHint* hint) const {
+  Nearest best{-1, {}};
+  best.foot.dist2 = std::numeric_limits<double>::infinity();
   const int n = segment_count();
   auto try_segment = [&](int i, double h) {
     const std::size_t k = static_cast<std::size_t>(i);
     const Vec2 gap = (seg_lo_[k] - q).cwiseMax(q - seg_hi_[k]).cwiseMax(Vec2::Zero());
-    if (gap.squaredNorm() >= best.dist2) return;
-    double d2;
-    const double tau = segments_[k]->foot(q, h, d2);
-    if (d2 < best.dist2) best = Foot{i, tau, d2};
+    if (gap.squaredNorm() >= best.foot.dist2) return;
+    const Segment::Foot f = segments_[k]->foot(q, h);
+    if (f.dist2 < best.foot.dist2) best = Nearest{i, f};
   };
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const int first = (hint != nullptr && hint->segment >= 0 && hint->segment < n) ? hint->segment : -1;
@@ -98,25 +98,27 @@ Contour::Foot Contour::nearest(const Vec2& q, ClosestHint* hint) const {
   }
   if (hint != nullptr) {
     hint->segment = best.segment;
-    hint->param = best.param;
+    hint->param = best.foot.param;
   }
   return best;
 }
 
-double Contour::sign_and_normal(const Vec2& q, const Foot& f, const Vec2& p, const Vec2& t,
-                                Vec2& normal, bool& vertex, int& vertex_segment) const {
+double Contour::sign_and_normal(const Vec2& q, const Nearest& f, Vec2& normal, bool& vertex,
+                                int& vertex_segment) const {
   const int n = segment_count();
   const Segment& seg = *segments_[static_cast<std::size_t>(f.segment)];
+  const Vec2& p = f.foot.p;
+  const Vec2& t = f.foot.t;
   vertex = false;
   vertex_segment = f.segment;
-  if (f.param <= seg.param_begin() && turns_[static_cast<std::size_t>(f.segment)] != 0.0) {
+  if (f.foot.param <= seg.param_begin() && turns_[static_cast<std::size_t>(f.segment)] != 0.0) {
     vertex = true;
-  } else if (f.param >= seg.param_end() &&
+  } else if (f.foot.param >= seg.param_end() &&
              turns_[static_cast<std::size_t>((f.segment + 1) % n)] != 0.0) {
     vertex = true;
     vertex_segment = (f.segment + 1) % n;
   }
-  const double dist = std::sqrt(f.dist2);
+  const double dist = std::sqrt(f.foot.dist2);
   const Vec2 diff = q - p;
   if (!vertex) {
     normal = right_normal(t);
@@ -142,24 +144,24 @@ double Contour::sign_and_normal(const Vec2& q, const Foot& f, const Vec2& p, con
 }
 
 double Contour::signed_distance(const Vec2& q, ClosestHint* hint, Vec2* gradient) const {
-  const Foot f = nearest(q, hint);
-  Vec2 p, t, normal;
-  double k;
-  segments_[static_cast<std::size_t>(f.segment)]->eval(f.param, p, t, k);
+  const Nearest f = nearest(q, hint);
+  Vec2 normal;
   bool vertex;
   int vseg;
-  const double d = sign_and_normal(q, f, p, t, normal, vertex, vseg);
+  const double d = sign_and_normal(q, f, normal, vertex, vseg);
   if (gradient != nullptr) *gradient = normal;
   return d;
 }
 
 ContourPoint Contour::closest(const Vec2& q, ClosestHint* hint) const {
-  const Foot f = nearest(q, hint);
+  const Nearest f = nearest(q, hint);
   const Segment& seg = *segments_[static_cast<std::size_t>(f.segment)];
   ContourPoint cp;
-  seg.eval(f.param, cp.point, cp.tangent, cp.curvature);
+  cp.point = f.foot.p;
+  cp.tangent = f.foot.t;
+  cp.curvature = f.foot.curvature;
   int vseg;
-  cp.distance = sign_and_normal(q, f, cp.point, cp.tangent, cp.normal, cp.vertex, vseg);
+  cp.distance = sign_and_normal(q, f, cp.normal, cp.vertex, vseg);
   cp.segment = f.segment;
   if (cp.vertex) {
     cp.segment = vseg;
@@ -169,7 +171,7 @@ ContourPoint Contour::closest(const Vec2& q, ClosestHint* hint) const {
                        ? std::numeric_limits<double>::infinity()
                        : -std::numeric_limits<double>::infinity();
   } else {
-    cp.s = starts_[static_cast<std::size_t>(f.segment)] + seg.arc_of_param(f.param);
+    cp.s = starts_[static_cast<std::size_t>(f.segment)] + seg.arc_of_param(f.foot.param);
   }
   cp.theta = std::atan2(cp.tangent.y(), cp.tangent.x());
   return cp;
@@ -205,10 +207,13 @@ void LineSegment::eval(double tau, Vec2& p, Vec2& t, double& curvature) const {
   curvature = 0.0;
 }
 
-double LineSegment::foot(const Vec2& q, double /*hint*/, double& dist2) const {
-  const double u = std::clamp((q - a_).dot(dir_), 0.0, length_);
-  dist2 = (q - (a_ + u * dir_)).squaredNorm();
-  return u;
+Segment::Foot LineSegment::foot(const Vec2& q, double /*hint*/) const {
+  Foot f;
+  f.param = std::clamp((q - a_).dot(dir_), 0.0, length_);
+  f.p = a_ + f.param * dir_;
+  f.t = dir_;
+  f.dist2 = (q - f.p).squaredNorm();
+  return f;
 }
 
 void LineSegment::bounds(Vec2& lo, Vec2& hi) const {
@@ -235,29 +240,31 @@ void ArcSegment::eval(double tau, Vec2& p, Vec2& t, double& curvature) const {
   curvature = sign_ / radius_;
 }
 
-double ArcSegment::foot(const Vec2& q, double /*hint*/, double& dist2) const {
+Segment::Foot ArcSegment::foot(const Vec2& q, double /*hint*/) const {
+  Foot f;
   const Vec2 d = q - centre_;
   const double rq = d.norm();
   const double sweep = std::abs(sweep_);
+  f.param = 0.0;
+  bool inside_sweep = false;
   if (rq > 0.0) {
     const double delta = wrap_0_2pi(sign_ * (std::atan2(d.y(), d.x()) - phi0_));
     if (delta <= sweep) {
-      dist2 = (rq - radius_) * (rq - radius_);
-      return delta * radius_;
+      f.param = delta * radius_;
+      inside_sweep = true;
     }
   }
-  // Outside the sweep (or at the centre): one of the end points.
-  Vec2 p0, p1, t;
-  double k;
-  eval(0.0, p0, t, k);
-  eval(length(), p1, t, k);
-  const double d0 = (q - p0).squaredNorm(), d1 = (q - p1).squaredNorm();
-  if (d0 <= d1) {
-    dist2 = d0;
-    return 0.0;
+  if (!inside_sweep) {
+    // Outside the sweep (or at the centre): the nearer end point.
+    Vec2 p0, p1, t;
+    double k;
+    eval(0.0, p0, t, k);
+    eval(length(), p1, t, k);
+    f.param = (q - p0).squaredNorm() <= (q - p1).squaredNorm() ? 0.0 : length();
   }
-  dist2 = d1;
-  return length();
+  eval(f.param, f.p, f.t, f.curvature);
+  f.dist2 = (q - f.p).squaredNorm();
+  return f;
 }
 
 void ArcSegment::bounds(Vec2& lo, Vec2& hi) const {
@@ -375,10 +382,12 @@ double SineOffsetSegment::newton_foot(const Vec2& q, double x, double lo, double
     if (g1 > 0.0) hi = std::min(hi, x);
     if (g1 < 0.0) lo = std::max(lo, x);
     double xn = g2 > 0.0 ? x - g1 / g2 : 0.5 * (lo + hi);
-    if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
+    if (!(xn >= lo && xn <= hi)) xn = 0.5 * (lo + hi);  // safeguard: bisect the bracket
     const double step = std::abs(xn - x);
     x = xn;
-    if (step < 1e-12 * (1.0 + std::abs(x)) || hi - lo < 1e-12 * (1.0 + std::abs(x))) {
+    // Newton converges quadratically: after a step below 1e-6 mm the error is ~ step²/R, far
+    // below 1e-10 mm (R >= 17 mm here).
+    if (step < 1e-6 || hi - lo < 1e-12 * (1.0 + std::abs(x))) {
       ok = true;
       break;
     }
@@ -386,17 +395,15 @@ double SineOffsetSegment::newton_foot(const Vec2& q, double x, double lo, double
   return x;
 }
 
-double SineOffsetSegment::foot(const Vec2& q, double hint, double& dist2) const {
-  auto finish = [&](double x) {
-    Vec2 p, t;
-    double k;
-    eval(x, p, t, k);
-    dist2 = (q - p).squaredNorm();
-    return x;
-  };
-  auto interior_ok = [&](double x) {
-    return x > x0_ && x < x1_ && (q - path_point(x)).norm() < 0.999 * reach_;
-  };
+Segment::Foot SineOffsetSegment::foot_at(const Vec2& q, double x) const {
+  Foot f;
+  f.param = std::clamp(x, x0_, x1_);
+  eval(f.param, f.p, f.t, f.curvature);
+  f.dist2 = (q - f.p).squaredNorm();
+  return f;
+}
+
+Segment::Foot SineOffsetSegment::foot(const Vec2& q, double hint) const {
   // Warm start from the previous answer: accepted when the converged foot lies within the
   // path's reach (where the foot is unique), else the global search below decides.
   if (std::isfinite(hint)) {
@@ -404,7 +411,11 @@ double SineOffsetSegment::foot(const Vec2& q, double hint, double& dist2) const 
     const double win = 0.25 / k_ * kTwoPi;  // a quarter period either side
     bool ok;
     const double x = newton_foot(q, h, std::max(x0_, h - win), std::min(x1_, h + win), ok);
-    if (ok && interior_ok(x)) return finish(x);
+    if (ok && x > x0_ && x < x1_) {
+      const Foot f = foot_at(q, x);
+      const Vec2 path = f.p - r_ * Vec2(-f.t.y(), f.t.x());  // c(x) = e(x) − r·n_L
+      if ((q - path).norm() < 0.999 * reach_) return f;
+    }
   }
   // Global: the foot lies within D0 = |q - c(clamp(q.x))| of q.x; sample that interval, then
   // refine the best sample.
@@ -424,20 +435,13 @@ double SineOffsetSegment::foot(const Vec2& q, double hint, double& dist2) const 
     }
   }
   bool ok;
-  double x = newton_foot(q, best_x, std::max(x0_, best_x - step), std::min(x1_, best_x + step), ok);
+  const double x = newton_foot(q, best_x, std::max(x0_, best_x - step),
+                               std::min(x1_, best_x + step), ok);
   // The ends of the segment are candidates too (the foot may be clamped).
-  x = std::clamp(x, x0_, x1_);
-  double d_x;
-  finish(x);
-  d_x = dist2;
-  double d_a, d_b;
-  finish(x0_);
-  d_a = dist2;
-  finish(x1_);
-  d_b = dist2;
-  if (d_a < d_x && d_a <= d_b) return finish(x0_);
-  if (d_b < d_x) return finish(x1_);
-  return finish(x);
+  const Foot fx = foot_at(q, x), fa = foot_at(q, x0_), fb = foot_at(q, x1_);
+  if (fa.dist2 < fx.dist2 && fa.dist2 <= fb.dist2) return fa;
+  if (fb.dist2 < fx.dist2) return fb;
+  return fx;
 }
 
 void SineOffsetSegment::bounds(Vec2& lo, Vec2& hi) const {
@@ -540,18 +544,21 @@ Vec2 ellipse_foot_first_quadrant(double e0, double e1, double y0, double y1) {
 
 }  // namespace
 
-double EllipseSegment::foot(const Vec2& q, double /*hint*/, double& dist2) const {
+Segment::Foot EllipseSegment::foot(const Vec2& q, double /*hint*/) const {
   const double cp = std::cos(phi_), sp = std::sin(phi_);
   const Vec2 d = q - c_;
   const double lx = cp * d.x() + sp * d.y(), ly = -sp * d.x() + cp * d.y();
   const bool swap = b_ > a_;
   const double e0 = swap ? b_ : a_, e1 = swap ? a_ : b_;
   const double y0 = swap ? ly : lx, y1 = swap ? lx : ly;
-  const Vec2 f = ellipse_foot_first_quadrant(e0, e1, std::abs(y0), std::abs(y1));
-  const double fx0 = std::copysign(f.x(), y0), fx1 = std::copysign(f.y(), y1);
+  const Vec2 fq = ellipse_foot_first_quadrant(e0, e1, std::abs(y0), std::abs(y1));
+  const double fx0 = std::copysign(fq.x(), y0), fx1 = std::copysign(fq.y(), y1);
   const double fx = swap ? fx1 : fx0, fy = swap ? fx0 : fx1;  // local (a, b) axes
-  dist2 = (fx - lx) * (fx - lx) + (fy - ly) * (fy - ly);
-  return wrap_0_2pi(std::atan2(fy / b_, fx / a_));
+  Foot f;
+  f.param = wrap_0_2pi(std::atan2(fy / b_, fx / a_));
+  eval(f.param, f.p, f.t, f.curvature);
+  f.dist2 = (fx - lx) * (fx - lx) + (fy - ly) * (fy - ly);
+  return f;
 }
 
 void EllipseSegment::bounds(Vec2& lo, Vec2& hi) const {

@@ -57,11 +57,17 @@ class Segment {
   /// Local arc length u of parameter tau, and its inverse.
   virtual double arc_of_param(double tau) const = 0;
   virtual double param_of_arc(double u) const = 0;
-  /// Parameter of the point of this segment closest to q (clamped to the ends), and the squared
-  /// distance. `hint` is a previous answer for a nearby query (or NaN for none), which a
-  /// numerical segment may use as a starting point; the answer never depends on it beyond
-  /// rounding.
-  virtual double foot(const Vec2& q, double hint, double& dist2) const = 0;
+  /// The point of this segment closest to q (clamped to the ends): its parameter, squared
+  /// distance, and the point, tangent and curvature there. `hint` is a previous answer for a
+  /// nearby query (or NaN for none), which a numerical segment may use as a starting point; the
+  /// answer never depends on it beyond rounding.
+  struct Foot {
+    double param = 0.0;
+    double dist2 = 0.0;
+    Vec2 p = Vec2::Zero(), t = Vec2::UnitX();
+    double curvature = 0.0;
+  };
+  virtual Foot foot(const Vec2& q, double hint) const = 0;
   /// Axis-aligned bounding box of the segment.
   virtual void bounds(Vec2& lo, Vec2& hi) const = 0;
 };
@@ -107,15 +113,14 @@ class Contour {
   Vec2 bounds_hi() const { return hi_; }
 
  private:
-  struct Foot {
+  struct Nearest {
     int segment;
-    double param;
-    double dist2;
+    Segment::Foot foot;
   };
-  Foot nearest(const Vec2& q, ClosestHint* hint) const;
-  // Signed distance and its gradient at q given the nearest foot; p, t: point and tangent there.
-  double sign_and_normal(const Vec2& q, const Foot& f, const Vec2& p, const Vec2& t,
-                         Vec2& normal, bool& vertex, int& vertex_segment) const;
+  Nearest nearest(const Vec2& q, ClosestHint* hint) const;
+  // Signed distance and its gradient at q given the nearest foot.
+  double sign_and_normal(const Vec2& q, const Nearest& f, Vec2& normal, bool& vertex,
+                         int& vertex_segment) const;
 
   std::vector<std::shared_ptr<const Segment>> segments_;  // immutable, shared by copies
   std::vector<double> starts_;
@@ -140,7 +145,7 @@ class LineSegment final : public Segment {
   void eval(double tau, Vec2& p, Vec2& t, double& curvature) const override;
   double arc_of_param(double tau) const override { return tau; }
   double param_of_arc(double u) const override { return u; }
-  double foot(const Vec2& q, double hint, double& dist2) const override;
+  Foot foot(const Vec2& q, double hint) const override;
   void bounds(Vec2& lo, Vec2& hi) const override;
 
  private:
@@ -159,7 +164,7 @@ class ArcSegment final : public Segment {
   void eval(double tau, Vec2& p, Vec2& t, double& curvature) const override;
   double arc_of_param(double tau) const override { return tau; }
   double param_of_arc(double u) const override { return u; }
-  double foot(const Vec2& q, double hint, double& dist2) const override;
+  Foot foot(const Vec2& q, double hint) const override;
   void bounds(Vec2& lo, Vec2& hi) const override;
 
  private:
@@ -182,7 +187,7 @@ class SineOffsetSegment final : public Segment {
   /// Arc length of the edge from x0 to x, and its inverse.
   double arc_of_param(double x) const override;
   double param_of_arc(double u) const override;
-  double foot(const Vec2& q, double hint, double& dist2) const override;
+  Foot foot(const Vec2& q, double hint) const override;
   void bounds(Vec2& lo, Vec2& hi) const override;
 
   /// Curvature of the tool-centre path c at x (signed, left turn > 0).
@@ -192,6 +197,7 @@ class SineOffsetSegment final : public Segment {
 
  private:
   double newton_foot(const Vec2& q, double x, double lo, double hi, bool& ok) const;
+  Foot foot_at(const Vec2& q, double x) const;
   double path_arc(double x) const;  // arc length of the path c from x0 to x
 
   double a_, k_, r_, x0_, x1_;
@@ -213,7 +219,7 @@ class EllipseSegment final : public Segment {
   void eval(double t, Vec2& p, Vec2& tan, double& curvature) const override;
   double arc_of_param(double t) const override;
   double param_of_arc(double u) const override;
-  double foot(const Vec2& q, double hint, double& dist2) const override;
+  Foot foot(const Vec2& q, double hint) const override;
   void bounds(Vec2& lo, Vec2& hi) const override;
 
  private:

@@ -1,1 +1,1 @@
-
+include(world_sensors.cmake)

@@ -18,3 +18,8 @@ target_compile_options(callgrind_core PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
 target_link_libraries(callgrind_core PRIVATE visforce_robot)
 add_test(NAME timing.callgrind_core.smoke COMMAND callgrind_core solve_damped 10)
 set_tests_properties(timing.callgrind_core.smoke PROPERTIES LABELS "timing" TIMEOUT 60)
+
+# The emulator's world (plant and sensors).
+if(TARGET bench_world)
+  target_link_libraries(bench_world PRIVATE visforce_emu_plant visforce_emu_camera visforce_emu_ft_noise)
+endif()
