@@ -4,7 +4,8 @@
 // step maps the NOMINAL tool pose (where forward kinematics puts the undeflected tool) to the
 // ACTUAL (deflected) tool pose and the contact wrench.
 //
-// Sign conventions (the firmware's (6.14) and (6.16) must undo exactly these):
+// Sign conventions (the firmware's camera-setup and tool corrections, eq. 6.14 and 6.16 of the
+// book, must undo exactly these):
 //   * Forces and moments are those the workpiece exerts ON THE ROBOT (on the tool). A lateral
 //     contact force points away from the object (along the contour's outward normal, plus the
 //     friction part along the tangent).
@@ -23,7 +24,7 @@ namespace visforce::emu {
 /// in the tool frame's xy plane, at the tool centre (the task frame origin), and the tool
 /// extends along +z_tool (towards the robot).
 struct ToolParams {
-  double radius = 12.5;        ///< r_t (mm): E.1 / (6.12)
+  double radius = 12.5;        ///< r_t (mm): Appendix E.1
   double compliance = 0.09;    ///< lateral k_inv (mm/N): §6.5.1 (§7.4: 1/13.2)
   double friction = 0.3;       ///< Coulomb μ (steel probe on PVC / painted wood; not given)
   double axial_stiffness = 20.0;  ///< N/mm, against the table or the top face (not given)
@@ -150,7 +151,7 @@ class DoorContact {
 
 /// Pose of the camera under a contact force: the camera mounting (and the wrist behind it)
 /// deflects by F / k_cam along the force on the robot, orientation unchanged (§6.4.3, the
-/// deformation that (6.14) corrects). F_abs: the contact force on the robot (N, abs axes).
+/// deformation that eq. 6.14 corrects). F_abs: the contact force on the robot (N, abs axes).
 Pose camera_pose_under_load(const Pose& T_abs_cam_fk, const Vec3& F_abs, double k_cam);
 
 /// Camera-setup stiffness of §7.4 (N/mm), also the default for §6 (same robot and wrist).

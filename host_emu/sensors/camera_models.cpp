@@ -31,32 +31,35 @@ Pose ee_camera_from_tsai(const Mat3& R_tsai, const Vec3& T_tsai) {
   return H.inverse() * make_pose(rot_x(std::numbers::pi), Vec3::Zero());  // (3.27)
 }
 
-HandEye ahead_mounting_e3() {
+namespace {
+
+// A calibration result as Appendix E prints it: focal length, principal point, Tsai's R and T.
+HandEye printed_calibration(double f, double cx, double cy, const Mat3& R, const Vec3& T) {
   HandEye h;
   h.intrinsics = sony_xc77();
-  h.intrinsics.f_mm = 6.146;
-  h.intrinsics.cx = 255.9;
-  h.intrinsics.cy = 256.0;
+  h.intrinsics.f_mm = f;
+  h.intrinsics.cx = cx;
+  h.intrinsics.cy = cy;
+  h.T_ee_cam = ee_camera_from_tsai(R, T);
+  return h;
+}
+
+}  // namespace
+
+HandEye ahead_mounting_e3() {
   Mat3 R;
   R << -0.01923, 0.99979, -0.00634,  //
       0.99981, 0.01928, 0.00173,     //
       0.00185, -0.00630, -0.99997;
-  h.T_ee_cam = ee_camera_from_tsai(R, Vec3(0.51178e2, -0.01877e2, 2.18613e2));
-  return h;
+  return printed_calibration(6.146, 255.9, 256.0, R, Vec3(0.51178e2, -0.01877e2, 2.18613e2));
 }
 
 HandEye lateral_mounting_e4() {
-  HandEye h;
-  h.intrinsics = sony_xc77();
-  h.intrinsics.f_mm = 6.192;
-  h.intrinsics.cx = 255.4;
-  h.intrinsics.cy = 256.9;
   Mat3 R;
   R << -4.558e-2, 9.989e-1, 6.706e-3,  //
       9.987e-1, 4.571e-2, -2.079e-2,   //
       -2.108e-2, 5.750e-3, -9.998e-1;
-  h.T_ee_cam = ee_camera_from_tsai(R, Vec3(6.500e-2, -1.467e2, 4.560e1));
-  return h;
+  return printed_calibration(6.192, 255.4, 256.9, R, Vec3(6.500e-2, -1.467e2, 4.560e1));
 }
 
 Pose camera_over_tool(double height, double offset, double azimuth) {

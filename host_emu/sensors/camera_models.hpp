@@ -5,7 +5,7 @@
 // coordinates at pixel centres, the top-left pixel of the full image at (0, 0). Image-plane
 // coordinates x_p = u − C_x, y_p = C_y − v. The camera frame has x to the right of the image,
 // y up in the image and z pointing INTO the camera (out of the back of the lens), so the scene
-// lies at z < 0, and the pinhole (3.22) reads x = −z·x_p·μ_p/f, y = −z·y_p·μ_p/f.
+// lies at z < 0, and the pinhole model of eq. 3.22 reads x = −z·x_p·μ_p/f, y = −z·y_p·μ_p/f.
 
 #include "core/frames.hpp"
 
@@ -55,7 +55,7 @@ HandEye lateral_mounting_e4();
 /// XC77), offset 55 mm; §7.4: about 100 mm (≈ 5.6 px/mm).
 Pose camera_over_tool(double height, double offset, double azimuth = 0.0);
 
-/// Pinhole projection of a point in the camera frame to pixel coordinates (inverse of (3.22)).
+/// Pinhole projection of a point in the camera frame to pixel coordinates. (3.22)
 /// False when the point is not in front of the camera (z >= 0).
 bool project(const CameraIntrinsics& c, const Vec3& p_cam, Vec2& uv);
 /// Direction (camera frame, z = −1) of the ray through pixel (u, v). (3.22)

@@ -190,27 +190,7 @@ CameraRenderer::CameraRenderer(const CameraIntrinsics& intrinsics, const RenderS
 
 void CameraRenderer::seed(std::uint64_t s) {
   bits_left_ = 0;
-  // splitmix64 to fill the xoshiro256** state.
-  for (auto& word : s_) {
-    s += 0x9E3779B97F4A7C15ull;
-    std::uint64_t z = s;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    word = z ^ (z >> 31);
-  }
-}
-
-std::uint64_t CameraRenderer::next() {
-  auto rotl = [](std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); };
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return result;
+  rng_.reseed(s);
 }
 
 PixelShade CameraRenderer::shade_pixel(const RenderScene& scene, const PixelRay& ray,
@@ -251,7 +231,7 @@ void CameraRenderer::render_field(const RenderScene& scene, const Pose& T_abs_ca
                                   std::uint8_t* out, std::ptrdiff_t stride, const ToolDisc* tool) {
   const Mat3 R = T_abs_cam.linear();
   const double s = cam_.mu_mm / cam_.f_mm;
-  const Vec3 du = s * R.col(0);   // (3.22): direction change per pixel to the right
+  const Vec3 du = s * R.col(0);   // direction change per pixel to the right (3.22)
   const Vec3 dv = -s * R.col(1);  // and per pixel down
   const Vec3 base = R * Vec3(-cam_.cx * s, cam_.cy * s, -1.0);
   const Vec3 origin = T_abs_cam.translation();
@@ -263,7 +243,7 @@ void CameraRenderer::render_field(const RenderScene& scene, const Pose& T_abs_ca
   auto store = [&](std::uint8_t* px, double grey) {
     if (sigma > 0.0) {
       if (bits_left_ == 0) {
-        bits_ = next();
+        bits_ = rng_.next();
         bits_left_ = 5;  // five 12-bit draws per 64-bit number
       }
       grey += sigma * static_cast<double>(table[bits_ & 0xFFFu]);

@@ -1,6 +1,6 @@
 #pragma once
 // The camera renderer (docs/emulator.md, "Rendering"): one ray per pixel through the pinhole
-// (3.22) onto the scene; dark objects on a bright background with edges anti-aliased by the
+// of eq. 3.22 onto the scene; dark objects on a bright background with edges anti-aliased by the
 // exact area of the pixel on the object side of the (locally straight) edge; seeded Gaussian
 // grey-level noise; optional interlace (even and odd lines exposed at two camera poses); a
 // sub-image window; optionally the tool drawn as a dark disc. Writes into a caller-owned 8-bit
@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "plant/random.hpp"
 #include "plant/workpieces.hpp"
 #include "sensors/camera_models.hpp"
 
@@ -137,11 +138,9 @@ class CameraRenderer {
                     int first_row, int row_step, std::uint8_t* out, std::ptrdiff_t stride,
                     const ToolDisc* tool);
   PixelShade shade_pixel(const RenderScene& scene, const PixelRay& ray, const ToolDisc* tool) const;
-  std::uint64_t next();
-
   CameraIntrinsics cam_;
   RenderSettings settings_;
-  std::uint64_t s_[4];
+  Xoshiro256 rng_;
   // Standard normal quantiles at (i + ½)/4096: noise samples drawn with 12 random bits each.
   std::vector<float> normal_table_;
   std::uint64_t bits_ = 0;

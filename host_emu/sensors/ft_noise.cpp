@@ -24,28 +24,11 @@ FtNoise::FtNoise(const FtNoiseProfile& profile, std::uint64_t seed) : p_(profile
 }
 
 void FtNoise::reseed(std::uint64_t seed) {
-  for (auto& word : s_) {  // splitmix64
-    seed += 0x9E3779B97F4A7C15ull;
-    std::uint64_t z = seed;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    word = z ^ (z >> 31);
-  }
+  rng_.reseed(seed);
   started_ = false;
 }
 
-double FtNoise::uniform() {
-  auto rotl = [](std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); };
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;  // xoshiro256**
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return (static_cast<double>(result >> 11) + 0.5) * 0x1.0p-53;
-}
+double FtNoise::uniform() { return rng_.uniform(); }
 
 double FtNoise::normal() {  // Box-Muller (one of the pair)
   const double u1 = uniform(), u2 = uniform();

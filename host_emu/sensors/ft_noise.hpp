@@ -16,6 +16,7 @@
 #include <cstdint>
 
 #include "core/types.hpp"
+#include "plant/random.hpp"
 
 namespace visforce::emu {
 
@@ -54,7 +55,7 @@ class FtNoise {
   void schedule_spike(int i, double after_s);
 
   FtNoiseProfile p_;
-  std::uint64_t s_[4];
+  Xoshiro256 rng_;
   bool started_ = false;
   double t_last_ = 0.0;
   Vec6 ou_ = Vec6::Zero();

@@ -36,6 +36,15 @@ TEST(Workpieces, ConstantCurvaturePlateHasTheDocumentedProfile) {
   const Vec2 end = c.at_arc_length(w.edge_s_end).point;
   EXPECT_NEAR(end.x(), 100 + 50 * sin60 + 25 + 200 * sin60 + 25 + 200 * sin60 + 100, 1e-9);
   EXPECT_NEAR(end.y(), 25 + 50 * sin60 - 50 * sin60 - 100, 1e-9);
+  // The concave arc's centre lies on the free side, R along the outward normal: a point 10 mm
+  // in from the arc towards its centre is 10 mm outside the object.
+  const ContourPoint mid = c.at_arc_length(0.5 * (s3 + s4));
+  const Vec2 centre = mid.point + 100.0 * mid.normal;
+  for (double ang : {-0.8, -0.3, 0.0, 0.4, 0.9}) {
+    const Vec2 dir = Eigen::Rotation2Dd(ang).toRotationMatrix() * (mid.point - centre) / 100.0;
+    EXPECT_NEAR(c.signed_distance(centre + 90.0 * dir), 10.0, 1e-9) << ang;
+    EXPECT_NEAR(c.signed_distance(centre + 105.0 * dir), -5.0, 1e-9) << ang;
+  }
   // The tool-centre path exists on the concave arc (radius 100 > r_t) and points above the edge
   // are inside the plate.
   EXPECT_TRUE(c.inside(Vec2(50.0, 10.0)));
