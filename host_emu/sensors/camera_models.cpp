@@ -27,8 +27,8 @@ Pose ee_camera_from_tsai(const Mat3& R_tsai, const Vec3& T_tsai) {
     U.col(2) *= -1.0;
     R = U * svd.matrixV().transpose();
   }
-  const Pose H = make_pose(R, T_tsai);  // (3.26): p_tsai = R·p_ee + T
-  return H.inverse() * make_pose(rot_x(std::numbers::pi), Vec3::Zero());  // (3.27)
+  const Pose H = make_pose(R, T_tsai);  // Tsai's H_cam: p_tsai = R·p_ee + T
+  return H.inverse() * make_pose(rot_x(std::numbers::pi), Vec3::Zero());  // z into the camera
 }
 
 namespace {
@@ -69,7 +69,7 @@ Pose camera_over_tool(double height, double offset, double azimuth) {
 
 bool project(const CameraIntrinsics& c, const Vec3& p, Vec2& uv) {
   if (!(p.z() < 0.0)) return false;
-  const double xp = -p.x() * c.f_mm / (p.z() * c.mu_mm);  // (3.22) solved for x_p, y_p
+  const double xp = -p.x() * c.f_mm / (p.z() * c.mu_mm);  // the pinhole solved for x_p, y_p
   const double yp = -p.y() * c.f_mm / (p.z() * c.mu_mm);
   uv = Vec2(c.cx + xp, c.cy - yp);
   return true;
@@ -77,7 +77,7 @@ bool project(const CameraIntrinsics& c, const Vec3& p, Vec2& uv) {
 
 Vec3 ray_direction(const CameraIntrinsics& c, double u, double v) {
   const double s = c.mu_mm / c.f_mm;
-  return Vec3((u - c.cx) * s, (c.cy - v) * s, -1.0);  // (3.22) at z = −1
+  return Vec3((u - c.cx) * s, (c.cy - v) * s, -1.0);  // the pinhole at z = −1
 }
 
 }  // namespace visforce::emu

@@ -231,7 +231,7 @@ void CameraRenderer::render_field(const RenderScene& scene, const Pose& T_abs_ca
                                   std::uint8_t* out, std::ptrdiff_t stride, const ToolDisc* tool) {
   const Mat3 R = T_abs_cam.linear();
   const double s = cam_.mu_mm / cam_.f_mm;
-  const Vec3 du = s * R.col(0);   // direction change per pixel to the right (3.22)
+  const Vec3 du = s * R.col(0);   // direction change per pixel to the right
   const Vec3 dv = -s * R.col(1);  // and per pixel down
   const Vec3 base = R * Vec3(-cam_.cx * s, cam_.cy * s, -1.0);
   const Vec3 origin = T_abs_cam.translation();
