@@ -34,25 +34,51 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
   const Vec2 t0(-n0.y(), n0.x());
   const Vec2 c0 = cp.point + r_ * n0;
   const double compression = r_ - cp.distance;  // mm, along n0
-  // Friction: the tangential offset of the stuck disc from c0, limited to μ·F_n·k_inv.
-  double e_t = 0.0;
-  res.sliding = mu_ == 0.0;
-  if (was_in_contact_ && mu_ > 0.0) {
-    const double trial = (prev_actual_ - c0).dot(t0);
-    const double limit = mu_ * compression;
-    if (std::abs(trial) <= limit) {
-      e_t = trial;
-    } else {
-      e_t = std::copysign(limit, trial);
-      res.sliding = true;
+  // The disc on the tool-centre path shifted by e along the tangent at c0 (re-projected onto
+  // the path), and the friction ratio F_t/F_n of the probe spring there.
+  auto on_path = [&](double e, ContourPoint& at) {
+    if (e == 0.0) {
+      at = cp;
+      return c0;
     }
-  }
+    at = contour_->closest(c0 + e * t0, &hint_);
+    return Vec2(at.point + r_ * at.normal);
+  };
+  auto ratio = [&](const Vec2& c, const ContourPoint& at, double& fn) {
+    const Vec2 d = c - centre_nominal;
+    fn = d.dot(at.normal);
+    return d.dot(Vec2(-at.normal.y(), at.normal.x())) / fn;
+  };
   Vec2 c_act = c0;
   ContourPoint ca = cp;
-  if (e_t != 0.0) {
-    // Move along the tool-centre path: step along the tangent, then re-project onto the path.
-    ca = contour_->closest(c0 + e_t * t0, &hint_);
-    c_act = ca.point + r_ * ca.normal;
+  res.sliding = mu_ == 0.0;
+  if (was_in_contact_ && mu_ > 0.0) {
+    // Stuck: the disc stays where it was, as long as the spring force there lies in the cone.
+    ContourPoint at_prev = contour_->closest(prev_actual_, &hint_);
+    double fn_prev;
+    const double rho_prev = ratio(prev_actual_, at_prev, fn_prev);
+    if (fn_prev > 0.0 && std::abs(rho_prev) <= mu_) {
+      c_act = prev_actual_;
+      ca = at_prev;
+    } else {
+      // Sliding: the point of the path where |F_t| = μ·F_n, on the side the disc was stuck.
+      const double sign = fn_prev > 0.0 ? std::copysign(1.0, rho_prev)
+                                        : std::copysign(1.0, (prev_actual_ - c0).dot(t0));
+      const double target = sign * mu_;
+      double e = target * compression;
+      for (int it = 0; it < 8; ++it) {
+        c_act = on_path(e, ca);
+        double fn;
+        const double rho = ratio(c_act, ca, fn);
+        if (!(fn > 0.0) || rho == 0.0) break;
+        const double e_next = e * target / rho;  // ρ(e) is nearly proportional to e
+        const bool done = std::abs(e_next - e) < 1e-9;
+        e = e_next;
+        if (done) break;
+      }
+      c_act = on_path(e, ca);
+      res.sliding = true;
+    }
   }
   res.in_contact = true;
   res.centre_actual = c_act;

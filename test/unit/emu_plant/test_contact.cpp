@@ -75,6 +75,25 @@ TEST(LateralContact, ConvexArcSpring) {
   EXPECT_NEAR(r.centre_actual.norm(), 112.5, 1e-9);
 }
 
+TEST(LateralContact, SlidingRoundAnArcKeepsTheFrictionCone) {
+  std::vector<std::unique_ptr<Segment>> segs;
+  segs.push_back(std::make_unique<ArcSegment>(Vec2::Zero(), 100.0, 0.0, 2 * kPi));
+  const Contour circle(std::move(segs));
+  const double mu = 0.3, kinv = 0.09;
+  LateralContact c(circle, 12.5, kinv, mu);
+  LateralContactResult r;
+  // Nominal centre 105 from the centre (7.5 mm compression), moving counter-clockwise.
+  for (int i = 0; i <= 400; ++i) {
+    const double a = 0.002 * i;
+    r = c.step(105.0 * Vec2(std::cos(a), std::sin(a)));
+  }
+  ASSERT_TRUE(r.sliding);
+  const Vec2 ccw = Vec2(-r.contact.point.y(), r.contact.point.x()).normalized();
+  EXPECT_NEAR(r.normal_force, 7.5 / kinv, 0.01 * 7.5 / kinv);
+  EXPECT_NEAR(r.force.dot(ccw) / r.normal_force, -mu, 1e-6);  // against the motion
+  EXPECT_NEAR(r.centre_actual.norm(), 112.5, 1e-9);                // on the tool-centre path
+}
+
 TEST(LateralContact, StepDoesNotAllocate) {
   const Workpiece w = sine_plate_e1();
   LateralContact c(w.outline, 12.5, 0.09, 0.3);
