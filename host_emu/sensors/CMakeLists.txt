@@ -4,3 +4,6 @@ visforce_host_library(visforce_emu_schunk_node
   SOURCES schunk_node.cpp
   INCLUDES ${PROJECT_SOURCE_DIR}
   DEPENDS visforce_hal_schunk visforce_hal_posix)
+
+# Camera renderer and F/T noise model (world sensors).
+include(world_sensors.cmake)
