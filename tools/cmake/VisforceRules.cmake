@@ -117,17 +117,18 @@ function(visforce_unit_test name)
                ENVIRONMENT "VISFORCE_SOURCE_DIR=${PROJECT_SOURCE_DIR};VISFORCE_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
 endfunction()
 
-# Every header under firmware/ must compile on its own under the firmware rules. This also
-# holds header-only templates to -fno-exceptions / -fno-rtti, which tests (built with the
-# host flags) would not.
-function(visforce_firmware_header_check)
-  file(GLOB_RECURSE headers CONFIGURE_DEPENDS
-    ${PROJECT_SOURCE_DIR}/firmware/*.hpp)
+# visforce_header_check(<target> ROOT <dir> GLOBS <glob>...)
+# Every header matched must compile on its own under the firmware rules. This also holds
+# header-only templates to -fno-exceptions / -fno-rtti, which tests (built with the host flags)
+# would not. Headers are included by their path relative to ROOT.
+function(visforce_header_check target)
+  cmake_parse_arguments(H "" "ROOT" "GLOBS" ${ARGN})
+  file(GLOB_RECURSE headers CONFIGURE_DEPENDS ${H_GLOBS})
   set(sources)
   foreach(h IN LISTS headers)
-    file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/firmware ${h})
+    file(RELATIVE_PATH rel ${H_ROOT} ${h})
     string(MAKE_C_IDENTIFIER ${rel} id)
-    set(src ${CMAKE_BINARY_DIR}/header_check/${id}.cpp)
+    set(src ${CMAKE_BINARY_DIR}/${target}/${id}.cpp)
     set(content "#include \"${rel}\"\n")
     if(EXISTS ${src})
       file(READ ${src} old)
@@ -140,12 +141,17 @@ function(visforce_firmware_header_check)
     list(APPEND sources ${src})
   endforeach()
   if(sources)
-    add_library(visforce_firmware_header_check OBJECT ${sources})
-    target_include_directories(visforce_firmware_header_check PRIVATE
-      ${PROJECT_SOURCE_DIR}/firmware ${PROJECT_SOURCE_DIR}/hal/include ${PROJECT_SOURCE_DIR}/hal)
-    target_link_libraries(visforce_firmware_header_check PRIVATE
-      visforce_firmware_abi visforce_firmware_flags)
+    add_library(${target} OBJECT ${sources})
+    target_include_directories(${target} PRIVATE
+      ${H_ROOT} ${PROJECT_SOURCE_DIR}/firmware ${PROJECT_SOURCE_DIR}/hal/include ${PROJECT_SOURCE_DIR}/hal)
+    target_link_libraries(${target} PRIVATE visforce_firmware_abi visforce_firmware_flags)
   endif()
+endfunction()
+
+function(visforce_firmware_header_check)
+  visforce_header_check(visforce_firmware_header_check
+    ROOT ${PROJECT_SOURCE_DIR}/firmware
+    GLOBS ${PROJECT_SOURCE_DIR}/firmware/*.hpp)
 endfunction()
 
 # The source-level rules of the core (tools/scripts/check_firmware_rules.py) run as part of
@@ -155,7 +161,8 @@ set(VISFORCE_RULES_DIRS
   ${PROJECT_SOURCE_DIR}/firmware
   ${PROJECT_SOURCE_DIR}/hal/include
   ${PROJECT_SOURCE_DIR}/hal/kuka361
-  ${PROJECT_SOURCE_DIR}/hal/schunk)
+  ${PROJECT_SOURCE_DIR}/hal/schunk
+  ${PROJECT_SOURCE_DIR}/hal/board/stm32h743)
 
 function(visforce_firmware_rules_check)
   set(globs)
