@@ -204,7 +204,6 @@ class SchunkDriver {
   TimeUs poll_now_ = 0;  // `now` of the poll in progress (start-up replies send the next request)
   Exchange ex_{};
   FtSample sample_{};
-  TimeUs last_good_us_ = 0;
   SensorInfo info_{};
   DriverStats stats_{};
   std::array<double, 6> bias_{};
