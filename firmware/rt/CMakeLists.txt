@@ -1,4 +1,5 @@
 visforce_firmware_module(visforce_rt
   SOURCES
     mailbox.cpp
+    stage_monitor.cpp
   DEPENDS visforce_core)
