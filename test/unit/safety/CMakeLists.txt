@@ -1,0 +1,4 @@
+visforce_unit_test(unit_safety
+  SOURCES
+    test_supervisor.cpp
+  DEPENDS visforce_safety)
