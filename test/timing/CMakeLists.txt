@@ -23,3 +23,75 @@ set_tests_properties(timing.callgrind_core.smoke PROPERTIES LABELS "timing" TIME
 if(TARGET bench_world)
   target_link_libraries(bench_world PRIVATE visforce_emu_plant visforce_emu_camera visforce_emu_ft_noise)
 endif()
+
+# Fixed-count drivers of the control and vision stages for callgrind (see their headers).
+add_executable(callgrind_control callgrind_control.cpp)
+target_compile_options(callgrind_control PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
+target_link_libraries(callgrind_control PRIVATE visforce_force visforce_tff visforce_safety visforce_rt visforce_hal_schunk)
+add_executable(callgrind_vision callgrind_vision.cpp)
+target_compile_options(callgrind_vision PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
+target_link_libraries(callgrind_vision PRIVATE visforce_vision)
+
+# Instruction budgets (label `timing`): each step's instruction count under callgrind, per step,
+# against test/timing/instruction_budgets.json (tools/scripts/callgrind_budget.py; the rule and
+# how to read the output are in docs/timing.md). The budgets are for this compiler and build type
+# (GCC, RelWithDebInfo: the host preset); other builds skip, as do the sanitizer presets
+# (valgrind cannot run sanitized binaries) and machines without valgrind.
+find_program(VALGRIND_EXECUTABLE valgrind)
+set(VISFORCE_BUDGET_SKIP "")
+if(VISFORCE_SANITIZER)
+  set(VISFORCE_BUDGET_SKIP "SKIPPED: instruction budgets are not measured under a sanitizer (VISFORCE_SANITIZER=${VISFORCE_SANITIZER}); use the host preset")
+elseif(NOT VALGRIND_EXECUTABLE)
+  set(VISFORCE_BUDGET_SKIP "SKIPPED: valgrind not found; install valgrind to check the instruction budgets")
+elseif(NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU" OR NOT CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
+  set(VISFORCE_BUDGET_SKIP "SKIPPED: the instruction budgets are for GCC RelWithDebInfo (the host preset), not ${CMAKE_CXX_COMPILER_ID} ${CMAKE_BUILD_TYPE}")
+endif()
+
+# visforce_instruction_budget(<step> ITERATIONS <n> COMMAND <driver> <args with {n}>...)
+function(visforce_instruction_budget step)
+  cmake_parse_arguments(B "" "ITERATIONS" "COMMAND" ${ARGN})
+  set(name timing.instructions.${step})
+  if(VISFORCE_BUDGET_SKIP)
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo "${VISFORCE_BUDGET_SKIP}")
+    set_tests_properties(${name} PROPERTIES LABELS "timing" SKIP_REGULAR_EXPRESSION "SKIPPED:")
+    return()
+  endif()
+  add_test(NAME ${name}
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/scripts/callgrind_budget.py
+            --budgets ${CMAKE_CURRENT_SOURCE_DIR}/instruction_budgets.json --step ${step}
+            --iterations ${B_ITERATIONS} --valgrind ${VALGRIND_EXECUTABLE} -- ${B_COMMAND})
+  set_tests_properties(${name} PROPERTIES LABELS "timing" TIMEOUT 120 SKIP_RETURN_CODE 77)
+endfunction()
+
+set(task_file ${PROJECT_SOURCE_DIR}/test/fuzz/corpus/tff_parser/planar_contour_following.task)
+visforce_instruction_budget(fk ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_core> fk {n})
+visforce_instruction_budget(kinematics ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_core> kinematics {n})
+visforce_instruction_budget(dls_solve ITERATIONS 200 COMMAND $<TARGET_FILE:callgrind_core> solve {n})
+visforce_instruction_budget(dls_solve_damped ITERATIONS 200 COMMAND $<TARGET_FILE:callgrind_core> solve_damped {n})
+visforce_instruction_budget(task_twist ITERATIONS 200 COMMAND $<TARGET_FILE:callgrind_control> task_twist {n})
+visforce_instruction_budget(force_pipeline ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_control> force_pipeline {n})
+visforce_instruction_budget(schunk_cycle ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_control> schunk_cycle {n})
+visforce_instruction_budget(hybrid_controller ITERATIONS 1000
+  COMMAND $<TARGET_FILE:callgrind_control> hybrid_controller {n} ${task_file})
+visforce_instruction_budget(safety_check ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_control> safety_check {n})
+visforce_instruction_budget(stage_monitor ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_control> stage_monitor {n})
+visforce_instruction_budget(isef_scan ITERATIONS 100 COMMAND $<TARGET_FILE:callgrind_vision> isef_scan {n})
+visforce_instruction_budget(tangent_fit ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_vision> fit {n})
+visforce_instruction_budget(contour_geometry ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_vision> geometry {n})
+visforce_instruction_budget(curvature ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_vision> curvature {n})
+visforce_instruction_budget(vision_step ITERATIONS 100
+  COMMAND $<TARGET_FILE:bench_vision> --callgrind=vision_step --iterations={n})
+visforce_instruction_budget(relative_area ITERATIONS 10
+  COMMAND $<TARGET_FILE:bench_vision> --callgrind=relarea --iterations={n})
+
+# The budget check must catch a step over its budget: fk against a budget of 100 instructions.
+if(NOT VISFORCE_BUDGET_SKIP)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/too_tight_budgets.json
+    "{\"steps\": {\"fk\": {\"what\": \"fk with a budget it cannot meet\", \"measured\": 80, \"budget\": 100, \"date\": \"-\"}}}\n")
+  add_test(NAME timing.instructions.over_budget_is_caught
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/scripts/callgrind_budget.py
+            --budgets ${CMAKE_CURRENT_BINARY_DIR}/too_tight_budgets.json --step fk --iterations 100
+            --valgrind ${VALGRIND_EXECUTABLE} -- $<TARGET_FILE:callgrind_core> fk {n})
+  set_tests_properties(timing.instructions.over_budget_is_caught PROPERTIES
+    LABELS "timing" TIMEOUT 120 WILL_FAIL TRUE)
+endif()

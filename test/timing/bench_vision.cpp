@@ -23,23 +23,14 @@
 #include "vision/image.hpp"
 #include "vision/relative_area.hpp"
 
+#include "synthetic_images.hpp"
+
 namespace {
 
 using namespace visforce;
 using namespace visforce::vision;
 
-// A slanted anti-aliased edge: a linear ramp one pixel wide, dark (40) left, bright (200) right.
-template <int W, int H>
-void make_edge(ImageBuffer<W, H>& buf, double x0, double slope) {
-  auto mv = buf.mutable_view();
-  for (int v = 0; v < mv.height(); ++v) {
-    const double edge = 0.5 * (mv.width() - 1) + x0 + slope * (v - 0.5 * mv.height());
-    for (int u = 0; u < mv.width(); ++u) {
-      double cov = std::clamp(edge - (u - 0.5), 0.0, 1.0);
-      mv.at(u, v) = static_cast<std::uint8_t>(std::lround(200.0 - 160.0 * cov));
-    }
-  }
-}
+using timing::make_edge;
 
 struct PathEntry {
   double x, y, theta, s;

@@ -11,3 +11,11 @@ add_test(NAME tools.equation_map_up_to_date
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/scripts/gen_equation_map.py --check
           --root ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.equation_map_up_to_date PROPERTIES LABELS "unit;tools")
+
+# The instruction-budget runner (tools/scripts/callgrind_budget.py), with a fake valgrind.
+add_test(NAME tools.callgrind_budget
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v test_callgrind_budget
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(tools.callgrind_budget PROPERTIES
+  LABELS "unit;tools"
+  ENVIRONMENT "VISFORCE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
