@@ -32,3 +32,69 @@ add_test(NAME target.elf_check_rejects_a_heap_using_image
           --nm ${CMAKE_NM} $<TARGET_FILE:nm-canary>)
 set_tests_properties(target.elf_check_rejects_a_heap_using_image PROPERTIES
   LABELS "target" WILL_FAIL TRUE)
+
+# Processor in the loop, the transport (docs/timing.md): semihosting-echo.elf reads recorded
+# input records from a host file through semihosting, runs pil_kernel.cpp on each and writes the
+# results to a host file; pil-reference runs the same source built by the host compiler on the
+# same file, and run_pil_echo.py compares the two. Both builds of the kernel use
+# -ffp-contract=off, so that plain arithmetic in the same order must agree to the bit.
+set(board_dir ${PROJECT_SOURCE_DIR}/hal/board/cortex_m7)
+add_executable(semihosting-echo
+  semihosting_echo.cpp
+  pil_kernel.cpp
+  ${board_dir}/startup.cpp
+  ${board_dir}/runtime_stubs.cpp
+  ${board_dir}/semihosting.cpp)
+target_include_directories(semihosting-echo PRIVATE ${board_dir} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(semihosting-echo PRIVATE visforce_force visforce_robot visforce_firmware_flags)
+target_compile_options(semihosting-echo PRIVATE -ffp-contract=off)
+visforce_firmware_image(semihosting-echo
+  LINKER_SCRIPT ${PROJECT_SOURCE_DIR}/hal/board/mps2_an500/memory.ld
+  LINKER_INCLUDE_DIRS ${board_dir}
+  REGIONS "FLASH=0x00000000:0x200000" "RAM=0x20000000:0x80000" "EXTRAM=0x60000000:0x800000")
+
+# The host reference: the same kernel and core sources, compiled by the host's C++ compiler.
+find_program(VISFORCE_HOST_CXX NAMES g++ c++ clang++)
+get_target_property(eigen_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+set(pil_reference ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/pil-reference)
+set(pil_reference_sources
+  ${CMAKE_CURRENT_SOURCE_DIR}/pil_reference.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/pil_kernel.cpp
+  ${PROJECT_SOURCE_DIR}/firmware/core/butterworth.cpp
+  ${PROJECT_SOURCE_DIR}/firmware/core/frames.cpp
+  ${PROJECT_SOURCE_DIR}/firmware/core/status.cpp
+  ${PROJECT_SOURCE_DIR}/firmware/force/force_pipeline.cpp
+  ${PROJECT_SOURCE_DIR}/firmware/robot/kuka361.cpp)
+set(eigen_flags)
+foreach(d IN LISTS eigen_includes)
+  list(APPEND eigen_flags -isystem ${d})
+endforeach()
+if(VISFORCE_HOST_CXX)
+  add_custom_command(OUTPUT ${pil_reference}
+    COMMAND ${VISFORCE_HOST_CXX} -std=c++20 -O2 -g -ffp-contract=off -DEIGEN_NO_MALLOC
+            -I${PROJECT_SOURCE_DIR}/firmware -I${CMAKE_CURRENT_SOURCE_DIR} ${eigen_flags}
+            -MD -MF ${pil_reference}.d ${pil_reference_sources} -o ${pil_reference}
+    DEPENDS ${pil_reference_sources}
+    DEPFILE ${pil_reference}.d
+    COMMENT "Host reference of the PIL transport test (host compiler ${VISFORCE_HOST_CXX})"
+    VERBATIM)
+  add_custom_target(pil_reference ALL DEPENDS ${pil_reference})
+endif()
+
+find_program(VALGRIND_EXECUTABLE valgrind)
+if(QEMU_SYSTEM_ARM AND VISFORCE_HOST_CXX)
+  set(pil_args)
+  if(VALGRIND_EXECUTABLE)
+    set(pil_args --valgrind ${VALGRIND_EXECUTABLE})
+  endif()
+  add_test(NAME target.pil_semihosting_echo
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_pil_echo.py
+            --qemu ${QEMU_SYSTEM_ARM} --machine ${VISFORCE_QEMU_MACHINE}
+            --elf $<TARGET_FILE:semihosting-echo> --reference ${pil_reference}
+            --records 1000 --work ${CMAKE_CURRENT_BINARY_DIR}/pil_echo ${pil_args})
+  set_tests_properties(target.pil_semihosting_echo PROPERTIES LABELS "target" TIMEOUT 120)
+else()
+  add_test(NAME target.pil_semihosting_echo
+    COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: qemu-system-arm or a host C++ compiler not found; install qemu-system-arm and g++ for the PIL transport test")
+  set_tests_properties(target.pil_semihosting_echo PROPERTIES LABELS "target" SKIP_REGULAR_EXPRESSION "SKIPPED:")
+endif()
