@@ -115,11 +115,11 @@ struct PartitionBudget {
 
 /// Stages of one control cycle, in execution order.
 enum class ControlStage : std::uint8_t {
-  force_acquisition = 0,  ///< SCHUNK driver cycle (CAN) + force pipeline (bias, gravity, filter, (A.15))
-  kinematics,             ///< FK and Jacobians (A.16)-(A.17)
+  force_acquisition = 0,  ///< SCHUNK driver cycle (CAN) + force pipeline (bias, gravity, filter, screw transform)
+  kinematics,             ///< forward kinematics and Jacobians
   hybrid_controller,      ///< task executor: Table 3.1, shared forms, tracking, until-conditions
   safety,                 ///< SafetySupervisor::check
-  outputs,                ///< twist -> joint velocities (A.9) + damped solve, drives, analogue out
+  outputs,                ///< task twist -> joint velocities (damped solve), drives, analogue out
   logging,                ///< control state to vision, log record (optional)
   count,
 };
@@ -127,11 +127,11 @@ enum class ControlStage : std::uint8_t {
 /// Stages of one vision cycle, in execution order.
 enum class VisionStage : std::uint8_t {
   grab = 0,     ///< newest complete frame, its exposure stamp, pose at that stamp
-  isef_scan,    ///< ISEF edge search on the scan lines (3.18), (6.8)
-  fits,         ///< tangent (6.9), corner check (§7.2)
-  geometry,     ///< camera model and contour chain (6.10)-(6.14), path log append
-  matching,     ///< predicted tool pose (6.15)-(6.17), nearest logged entry
-  feedforward,  ///< curvature (3.21)/(6.19), (6.21), feedforward (6.18)/(6.20) (optional)
+  isef_scan,    ///< ISEF edge search on the scan lines with the tracking window
+  fits,         ///< tangent line fit, corner check
+  geometry,     ///< camera model and contour frame chain, path log append
+  matching,     ///< predicted tool pose, nearest logged entry
+  feedforward,  ///< curvature estimate and feedforward (optional)
   logging,      ///< vision output, log record (optional)
   count,
 };

@@ -70,7 +70,7 @@ struct TaskLimits {
 struct SupervisorConfig {
   robot::JointLimits joints = robot::kuka361_default_limits();
   /// A joint this far beyond its range trips; inside the margin it trips only when the command
-  /// drives it further out. Below hal/kuka361's kLimitMarginRad (0.05), so the supervisor's
+  /// drives it further out. Below hal/kuka361's kLimitMarginRad = 0.05 rad, so the supervisor's
   /// controlled stop comes before the drive layer's own.
   double joint_margin_rad = 0.02;
   /// Measured joint velocities may exceed qdot_max by this factor (encoder differentiation).

@@ -42,11 +42,14 @@ set(board_dir ${PROJECT_SOURCE_DIR}/hal/board/cortex_m7)
 add_executable(semihosting-echo
   semihosting_echo.cpp
   pil_kernel.cpp
+  ${PROJECT_SOURCE_DIR}/test/timing/step_kernels.cpp
   ${board_dir}/startup.cpp
   ${board_dir}/runtime_stubs.cpp
   ${board_dir}/semihosting.cpp)
-target_include_directories(semihosting-echo PRIVATE ${board_dir} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(semihosting-echo PRIVATE visforce_force visforce_robot visforce_firmware_flags)
+target_include_directories(semihosting-echo PRIVATE
+  ${board_dir} ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/test/timing)
+target_link_libraries(semihosting-echo PRIVATE
+  visforce_force visforce_robot visforce_vision visforce_safety visforce_rt visforce_firmware_flags)
 target_compile_options(semihosting-echo PRIVATE -ffp-contract=off)
 visforce_firmware_image(semihosting-echo
   LINKER_SCRIPT ${PROJECT_SOURCE_DIR}/hal/board/mps2_an500/memory.ld
@@ -97,4 +100,22 @@ else()
   add_test(NAME target.pil_semihosting_echo
     COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: qemu-system-arm or a host C++ compiler not found; install qemu-system-arm and g++ for the PIL transport test")
   set_tests_properties(target.pil_semihosting_echo PROPERTIES LABELS "target" SKIP_REGULAR_EXPRESSION "SKIPPED:")
+endif()
+
+# Thumb-2 instruction counts of the partition steps (test/timing/step_kernels.hpp) on the
+# Cortex-M7 under QEMU -icount, next to their x86-64 counts (docs/timing.md).
+if(QEMU_SYSTEM_ARM)
+  add_test(NAME target.step_instruction_counts
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_pil_echo.py --mode steps
+            --qemu ${QEMU_SYSTEM_ARM} --machine ${VISFORCE_QEMU_MACHINE}
+            --elf $<TARGET_FILE:semihosting-echo> --work ${CMAKE_CURRENT_BINARY_DIR}/pil_steps
+            --budgets ${PROJECT_SOURCE_DIR}/test/timing/instruction_budgets.json
+            --expect-steps fk kinematics dls_solve dls_solve_damped task_twist force_pipeline
+                           safety_check stage_monitor isef_scan tangent_fit contour_geometry
+                           curvature relative_area)
+  set_tests_properties(target.step_instruction_counts PROPERTIES LABELS "target" TIMEOUT 120)
+else()
+  add_test(NAME target.step_instruction_counts
+    COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: qemu-system-arm not found; install qemu-system-arm to count the steps' instructions on the Cortex-M7")
+  set_tests_properties(target.step_instruction_counts PROPERTIES LABELS "target" SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endif()

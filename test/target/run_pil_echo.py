@@ -1,5 +1,7 @@
 #!/usr/bin/env python3
-"""Processor-in-the-loop transport test: the same kernel on QEMU's Cortex-M7 and on the host.
+"""Processor-in-the-loop tests on QEMU's Cortex-M7 (semihosting-echo.elf), two modes.
+
+--mode echo (default): the PIL transport, the same kernel on the Cortex-M7 and on the host.
 
 1. Writes a recorded-style input file: `--records` control cycles at 100 Hz of a raw F/T wrench
    (approach, contact at about 30 N with a 1.3 Hz ripple, seeded noise) and joint angles moving
@@ -12,10 +14,15 @@
    newlib and glibc) within a relative tolerance of --tolerance of each channel's range.
 4. Reports the Thumb-2 instructions per record (SysTick ticks under -icount) and, with
    --valgrind, the host's x86-64 instructions per record for the conversion in docs/timing.md.
+
+--mode steps: the Thumb-2 instruction count of every kernel of test/timing/step_kernels.hpp,
+next to its x86-64 count in test/timing/instruction_budgets.json (--budgets), written to
+<work>/step_counts.json. Fails when a kernel is missing or counts nothing.
 """
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import random
 import re
@@ -82,21 +89,77 @@ def callgrind_per_record(valgrind: str, reference: Path, work: Path, full: Path,
     return (totals[0] - totals[1]) / (records - 1)
 
 
+def run_qemu(args, append: str) -> str | None:
+    cmd = [args.qemu, "-M", args.machine, "-nographic", "-monitor", "none", "-serial", "null",
+           "-semihosting-config", "enable=on,target=native", "-icount", f"shift={ICOUNT_SHIFT}",
+           "-kernel", str(args.elf.resolve()), "-append", append]
+    print("+", " ".join(cmd), flush=True)
+    try:
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=args.timeout, cwd=args.work)
+    except subprocess.TimeoutExpired:
+        print(f"run_pil_echo: QEMU did not exit within {args.timeout} s", file=sys.stderr)
+        return None
+    console = (r.stdout + r.stderr).replace("\r\n", "\n")
+    print(console.strip())
+    if r.returncode != 0:
+        print(f"run_pil_echo: QEMU exited with status {r.returncode}", file=sys.stderr)
+        return None
+    return console
+
+
+def steps(args) -> int:
+    console = run_qemu(args, "steps")
+    if console is None:
+        return 1
+    m = re.search(r"steps done, cpu_hz=(\d+)", console)
+    if not m:
+        print("run_pil_echo: the step counts did not finish", file=sys.stderr)
+        return 1
+    per_tick = 1e9 / int(m.group(1)) / (1 << ICOUNT_SHIFT)
+    host = json.loads(args.budgets.read_text())["steps"] if args.budgets else {}
+    counts = {}
+    failures = []
+    print(f"{'step':<18}{'Cortex-M7':>12}{'x86-64':>10}{'ratio':>8}")
+    for name, n, many, one in re.findall(r"step (\w+) n=(\d+) ticks_n1=(\d+) ticks_1=(\d+)", console):
+        thumb = (int(many) - int(one)) * per_tick / int(n)
+        x86 = host.get(name, {}).get("measured")
+        counts[name] = {"thumb2": round(thumb), "x86_64": x86}
+        ratio = f"{thumb / x86:8.2f}" if x86 else f"{'-':>8}"
+        print(f"{name:<18}{thumb:>12.0f}{(x86 or 0):>10}{ratio}")
+        if thumb <= 0:
+            failures.append(f"{name}: no instructions counted")
+    if not counts:
+        failures.append("no step counts in the console output")
+    missing = sorted(set(host) & set(args.expect_steps or []) - set(counts))
+    failures += [f"{name}: not counted on the target" for name in missing]
+    (args.work / "step_counts.json").write_text(json.dumps(counts, indent=2) + "\n")
+    for f in failures:
+        print(f"run_pil_echo: {f}", file=sys.stderr)
+    return 1 if failures else 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--qemu", default="qemu-system-arm")
     ap.add_argument("--machine", default="mps2-an500")
     ap.add_argument("--elf", required=True, type=Path)
-    ap.add_argument("--reference", required=True, type=Path)
+    ap.add_argument("--reference", type=Path)
     ap.add_argument("--records", type=int, default=1000)
     ap.add_argument("--work", required=True, type=Path)
     ap.add_argument("--tolerance", type=float, default=1e-12,
                     help="relative to each channel's largest magnitude, for outputs 6-11")
     ap.add_argument("--valgrind", default=None)
     ap.add_argument("--timeout", type=float, default=90.0)
+    ap.add_argument("--mode", choices=("echo", "steps"), default="echo")
+    ap.add_argument("--budgets", type=Path, help="instruction_budgets.json (steps mode)")
+    ap.add_argument("--expect-steps", nargs="*", help="steps that must be counted (steps mode)")
     args = ap.parse_args()
 
     args.work.mkdir(parents=True, exist_ok=True)
+    if args.mode == "steps":
+        return steps(args)
+    if args.reference is None:
+        ap.error("--reference is required in echo mode")
     inp = args.work / "input.bin"
     target_out = args.work / "target.bin"
     host_out = args.work / "host.bin"
@@ -105,19 +168,8 @@ def main() -> int:
     make_input(inp, args.records)
 
     subprocess.run([str(args.reference), str(inp), str(host_out)], check=True)
-    cmd = [args.qemu, "-M", args.machine, "-nographic", "-monitor", "none", "-serial", "null",
-           "-semihosting-config", "enable=on,target=native", "-icount", f"shift={ICOUNT_SHIFT}",
-           "-kernel", str(args.elf.resolve()), "-append", f"in={inp.name} out={target_out.name}"]
-    print("+", " ".join(cmd), flush=True)
-    try:
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=args.timeout, cwd=args.work)
-    except subprocess.TimeoutExpired:
-        print(f"run_pil_echo: QEMU did not exit within {args.timeout} s", file=sys.stderr)
-        return 1
-    console = (r.stdout + r.stderr).replace("\r\n", "\n")
-    print(console.strip())
-    if r.returncode != 0:
-        print(f"run_pil_echo: QEMU exited with status {r.returncode}", file=sys.stderr)
+    console = run_qemu(args, f"in={inp.name} out={target_out.name}")
+    if console is None:
         return 1
     m = re.search(r"records=(\d+) refused=(\d+) kernel_ticks=(\d+) cpu_hz=(\d+)", console)
     if not m:
@@ -161,7 +213,7 @@ def main() -> int:
     print(f"force pipeline (outputs 6-11): {same_pipeline} of {6 * n} values bit-identical; largest "
           f"difference {worst_rel:.3g} of the channel's range ({worst_ulps} ulp)")
     print(f"Cortex-M7: {instructions / max(records, 1):.0f} Thumb-2 instructions per record "
-          f"(SysTick under -icount shift={ICOUNT_SHIFT}, ±{1e9 / cpu_hz:.0f} per record)")
+          f"(SysTick under -icount shift={ICOUNT_SHIFT}, {1e9 / cpu_hz:.0f} instructions per tick)")
     if args.valgrind:
         x86 = callgrind_per_record(args.valgrind, args.reference, args.work, inp, args.records)
         print(f"host x86-64: {x86:.0f} instructions per record (callgrind); "

@@ -1,20 +1,25 @@
-// Processor-in-the-loop transport test image (Cortex-M7, QEMU mps2-an500): reads a host file of
-// input records through semihosting, runs the kernel of pil_kernel.hpp on every record, writes
-// the results to another host file, and exits through semihosting.
+// Processor-in-the-loop test image (Cortex-M7, QEMU mps2-an500), two modes:
+//
+//   -append "in=INPUT out=OUTPUT"   reads a host file of input records through semihosting, runs
+//                                   the kernel of pil_kernel.hpp on every record, writes the
+//                                   results to another host file (the PIL transport);
+//   -append "steps"                 runs every kernel of test/timing/step_kernels.hpp N+1 and 1
+//                                   times and prints the SysTick ticks of each run.
 //
 //   qemu-system-arm -M mps2-an500 -nographic -monitor none -semihosting-config enable=on,target=native
 //     -icount shift=0 -kernel semihosting-echo.elf -append "in=INPUT out=OUTPUT"
 //
-// It also counts the SysTick ticks spent in the kernel (not in the file transfers). Under QEMU's
-// -icount shift=S every instruction advances virtual time by 2^S ns and SysTick runs at the
-// core clock, so the ticks give the number of Thumb-2 instructions the kernel executed
-// (test/target/run_pil_echo.py does the conversion; docs/timing.md uses it).
+// Under QEMU's -icount shift=S every instruction advances virtual time by 2^S ns and SysTick
+// runs at the core clock, so ticks count the Thumb-2 instructions executed (25 MHz: one tick per
+// 40 instructions at S = 0); only the kernels are timed, not the file transfers.
+// test/target/run_pil_echo.py does the conversion; docs/timing.md uses the counts.
 #include <cstddef>
 #include <cstdint>
 
 #include "pil_kernel.hpp"
 #include "registers.hpp"
 #include "semihosting.hpp"
+#include "step_kernels.hpp"
 #include "text.hpp"
 
 namespace {
@@ -58,12 +63,62 @@ bool argument(const char* cmdline, const char* key, char* out, std::size_t capac
   return false;
 }
 
+/// True when `word` is one of the space-separated words of the command line.
+bool has_word(const char* cmdline, const char* word) {
+  for (const char* s = cmdline; *s; ++s) {
+    if (s != cmdline && s[-1] != ' ') continue;
+    const char* a = s;
+    const char* w = word;
+    while (*w && *a == *w) {
+      ++a;
+      ++w;
+    }
+    if (*w == '\0' && (*a == '\0' || *a == ' ')) return true;
+  }
+  return false;
+}
+
 std::uint32_t systick() { return cm7::reg(cm7::kSysTickVal) & kSysTickMask; }
+
+/// SysTick as a free-running 24-bit down-counter at the core clock, no interrupt.
+void start_systick() {
+  cm7::reg(cm7::kSysTickLoad) = kSysTickMask;
+  cm7::reg(cm7::kSysTickVal) = 0;
+  cm7::reg(cm7::kSysTickCtrl) = cm7::kSysTickEnable | cm7::kSysTickClkSourceCpu;
+}
+
+/// Ticks of one run of `k` with `n` iterations (well below one 24-bit wrap: 671 M instructions).
+std::uint32_t ticks_of(visforce::timing::StepKernel k, long n, double& sink) {
+  const std::uint32_t t0 = systick();
+  sink += visforce::timing::run_kernel(k, n);
+  return (t0 - systick()) & kSysTickMask;
+}
+
+[[noreturn]] void count_steps() {
+  using visforce::timing::StepKernel;
+  constexpr long kN = 50;
+  start_systick();
+  double sink = 0.0;
+  for (int i = 0; i < static_cast<int>(StepKernel::count); ++i) {
+    const auto k = static_cast<StepKernel>(i);
+    const std::uint32_t many = ticks_of(k, kN + 1, sink);
+    const std::uint32_t one = ticks_of(k, 1, sink);
+    Text<160> line;
+    line << "step " << visforce::timing::to_string(k) << " n=" << static_cast<std::uint32_t>(kN)
+         << " ticks_n1=" << many << " ticks_1=" << one << "\n";
+    sh::write0(line.c_str());
+  }
+  Text<80> end;
+  end << "semihosting-echo: steps done, cpu_hz=" << kCpuHz << (sink == 0.0 ? " (zero checksum)" : "") << "\n";
+  sh::write0(end.c_str());
+  sh::exit(true);
+}
 
 }  // namespace
 
 int main() {
   if (sh::get_cmdline(g_cmdline, sizeof g_cmdline) < 0) fail("no semihosting command line");
+  if (has_word(g_cmdline, "steps")) count_steps();
   char in_path[240];
   char out_path[240];
   if (!argument(g_cmdline, "in=", in_path, sizeof in_path) ||
@@ -78,10 +133,7 @@ int main() {
   const int out = sh::open(out_path, sh::OpenMode::write_binary);
   if (out < 0) fail("cannot create the output file");
 
-  // SysTick as a free-running 24-bit down-counter at the core clock, no interrupt.
-  cm7::reg(cm7::kSysTickLoad) = kSysTickMask;
-  cm7::reg(cm7::kSysTickVal) = 0;
-  cm7::reg(cm7::kSysTickCtrl) = cm7::kSysTickEnable | cm7::kSysTickClkSourceCpu;
+  start_systick();
 
   const long records = length / kRecordBytes;
   std::uint64_t ticks = 0;

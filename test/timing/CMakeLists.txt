@@ -12,10 +12,15 @@ foreach(src IN LISTS benches)
   set_tests_properties(timing.${name}.smoke PROPERTIES LABELS "timing" TIMEOUT 300)
 endforeach()
 
-# Fixed-count driver for callgrind instruction counts of the kinematics kernels (see its header).
+# The partition steps as fixed-count kernels (step_kernels.hpp), shared with the Cortex-M7 count
+# in test/target; and the fixed-count drivers for callgrind built on them (see their headers).
+add_library(visforce_step_kernels STATIC step_kernels.cpp)
+target_compile_options(visforce_step_kernels PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
+target_include_directories(visforce_step_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(visforce_step_kernels PUBLIC visforce_force visforce_vision visforce_safety visforce_rt)
 add_executable(callgrind_core callgrind_core.cpp)
 target_compile_options(callgrind_core PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
-target_link_libraries(callgrind_core PRIVATE visforce_robot)
+target_link_libraries(callgrind_core PRIVATE visforce_step_kernels)
 add_test(NAME timing.callgrind_core.smoke COMMAND callgrind_core solve_damped 10)
 set_tests_properties(timing.callgrind_core.smoke PROPERTIES LABELS "timing" TIMEOUT 60)
 
@@ -24,13 +29,11 @@ if(TARGET bench_world)
   target_link_libraries(bench_world PRIVATE visforce_emu_plant visforce_emu_camera visforce_emu_ft_noise)
 endif()
 
-# Fixed-count drivers of the control and vision stages for callgrind (see their headers).
-add_executable(callgrind_control callgrind_control.cpp)
-target_compile_options(callgrind_control PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
-target_link_libraries(callgrind_control PRIVATE visforce_force visforce_tff visforce_safety visforce_rt visforce_hal_schunk)
-add_executable(callgrind_vision callgrind_vision.cpp)
-target_compile_options(callgrind_vision PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
-target_link_libraries(callgrind_vision PRIVATE visforce_vision)
+add_executable(callgrind_steps callgrind_steps.cpp)
+target_compile_options(callgrind_steps PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
+target_link_libraries(callgrind_steps PRIVATE visforce_step_kernels visforce_tff visforce_hal_schunk)
+add_test(NAME timing.callgrind_steps.smoke COMMAND callgrind_steps isef_scan 3)
+set_tests_properties(timing.callgrind_steps.smoke PROPERTIES LABELS "timing" TIMEOUT 60)
 
 # Instruction budgets (label `timing`): each step's instruction count under callgrind, per step,
 # against test/timing/instruction_budgets.json (tools/scripts/callgrind_budget.py; the rule and
@@ -64,21 +67,21 @@ function(visforce_instruction_budget step)
 endfunction()
 
 set(task_file ${PROJECT_SOURCE_DIR}/test/fuzz/corpus/tff_parser/planar_contour_following.task)
-visforce_instruction_budget(fk ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_core> fk {n})
-visforce_instruction_budget(kinematics ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_core> kinematics {n})
-visforce_instruction_budget(dls_solve ITERATIONS 200 COMMAND $<TARGET_FILE:callgrind_core> solve {n})
-visforce_instruction_budget(dls_solve_damped ITERATIONS 200 COMMAND $<TARGET_FILE:callgrind_core> solve_damped {n})
-visforce_instruction_budget(task_twist ITERATIONS 200 COMMAND $<TARGET_FILE:callgrind_control> task_twist {n})
-visforce_instruction_budget(force_pipeline ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_control> force_pipeline {n})
-visforce_instruction_budget(schunk_cycle ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_control> schunk_cycle {n})
+visforce_instruction_budget(fk ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_steps> fk {n})
+visforce_instruction_budget(kinematics ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_steps> kinematics {n})
+visforce_instruction_budget(dls_solve ITERATIONS 200 COMMAND $<TARGET_FILE:callgrind_steps> dls_solve {n})
+visforce_instruction_budget(dls_solve_damped ITERATIONS 200 COMMAND $<TARGET_FILE:callgrind_steps> dls_solve_damped {n})
+visforce_instruction_budget(task_twist ITERATIONS 200 COMMAND $<TARGET_FILE:callgrind_steps> task_twist {n})
+visforce_instruction_budget(force_pipeline ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_steps> force_pipeline {n})
+visforce_instruction_budget(schunk_cycle ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_steps> schunk_cycle {n})
 visforce_instruction_budget(hybrid_controller ITERATIONS 1000
-  COMMAND $<TARGET_FILE:callgrind_control> hybrid_controller {n} ${task_file})
-visforce_instruction_budget(safety_check ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_control> safety_check {n})
-visforce_instruction_budget(stage_monitor ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_control> stage_monitor {n})
-visforce_instruction_budget(isef_scan ITERATIONS 100 COMMAND $<TARGET_FILE:callgrind_vision> isef_scan {n})
-visforce_instruction_budget(tangent_fit ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_vision> fit {n})
-visforce_instruction_budget(contour_geometry ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_vision> geometry {n})
-visforce_instruction_budget(curvature ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_vision> curvature {n})
+  COMMAND $<TARGET_FILE:callgrind_steps> hybrid_controller {n} ${task_file})
+visforce_instruction_budget(safety_check ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_steps> safety_check {n})
+visforce_instruction_budget(stage_monitor ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_steps> stage_monitor {n})
+visforce_instruction_budget(isef_scan ITERATIONS 100 COMMAND $<TARGET_FILE:callgrind_steps> isef_scan {n})
+visforce_instruction_budget(tangent_fit ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_steps> tangent_fit {n})
+visforce_instruction_budget(contour_geometry ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_steps> contour_geometry {n})
+visforce_instruction_budget(curvature ITERATIONS 1000 COMMAND $<TARGET_FILE:callgrind_steps> curvature {n})
 visforce_instruction_budget(vision_step ITERATIONS 100
   COMMAND $<TARGET_FILE:bench_vision> --callgrind=vision_step --iterations={n})
 visforce_instruction_budget(relative_area ITERATIONS 10
@@ -91,7 +94,7 @@ if(NOT VISFORCE_BUDGET_SKIP)
   add_test(NAME timing.instructions.over_budget_is_caught
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/scripts/callgrind_budget.py
             --budgets ${CMAKE_CURRENT_BINARY_DIR}/too_tight_budgets.json --step fk --iterations 100
-            --valgrind ${VALGRIND_EXECUTABLE} -- $<TARGET_FILE:callgrind_core> fk {n})
+            --valgrind ${VALGRIND_EXECUTABLE} -- $<TARGET_FILE:callgrind_steps> fk {n})
   set_tests_properties(timing.instructions.over_budget_is_caught PROPERTIES
     LABELS "timing" TIMEOUT 120 WILL_FAIL TRUE)
 endif()

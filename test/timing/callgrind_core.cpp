@@ -3,41 +3,29 @@
 //            build/host/bin/callgrind_core fk 1000
 // then Ir per call = the "summary" of callgrind.out.<pid> / 1000. Kernels: fk, kinematics,
 // solve (well-conditioned twist -> joint solve), solve_damped (near the wrist singularity).
+// The kernels are those of step_kernels.hpp (callgrind_steps runs every step of both partitions).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
-#include "robot/joint_velocity.hpp"
-#include "robot/kuka361.hpp"
+#include "step_kernels.hpp"
 
 int main(int argc, char** argv) {
-  using namespace visforce;
+  using visforce::timing::StepKernel;
   if (argc != 3) {
     std::fprintf(stderr, "usage: callgrind_core fk|kinematics|solve|solve_damped N\n");
     return 2;
   }
   const char* kernel = argv[1];
-  const int n = std::atoi(argv[2]);
-  const robot::Kuka361 model;
-  JointVec q;
-  q << 0.3, 0.4, 1.0, -0.2, 0.6, 0.5;
-  Twist V;
-  V << 10, -5, 2, 0.01, 0.02, 0.05;
-  double acc = 0.0;
-  if (std::strcmp(kernel, "fk") == 0) {
-    for (int i = 0; i < n; ++i, q[0] += 1e-6) acc += model.fk(q).translation().x();
-  } else if (std::strcmp(kernel, "kinematics") == 0) {
-    for (int i = 0; i < n; ++i, q[0] += 1e-6) acc += model.kinematics(q).J_ee(0, 0);
-  } else if (std::strcmp(kernel, "solve") == 0 || std::strcmp(kernel, "solve_damped") == 0) {
-    if (std::strcmp(kernel, "solve_damped") == 0) q[4] = 0.01;
-    const Mat6 J = model.jacobian_ee(q);
-    for (int i = 0; i < n; ++i, V[0] += 1e-6) {
-      acc += robot::twist_to_joint_velocities(J, V, JointVec::Ones()).qdot[0];
-    }
-  } else {
+  StepKernel k = visforce::timing::kernel_named(kernel);
+  if (std::strcmp(kernel, "solve") == 0) k = StepKernel::dls_solve;
+  if (std::strcmp(kernel, "solve_damped") == 0) k = StepKernel::dls_solve_damped;
+  if (k != StepKernel::fk && k != StepKernel::kinematics && k != StepKernel::dls_solve &&
+      k != StepKernel::dls_solve_damped) {
     std::fprintf(stderr, "unknown kernel %s\n", kernel);
     return 2;
   }
-  std::printf("%s x %d: checksum %.6g\n", kernel, n, acc);
+  const int n = std::atoi(argv[2]);
+  std::printf("%s x %d: checksum %.6g\n", kernel, n, visforce::timing::run_kernel(k, n));
   return 0;
 }

@@ -19,3 +19,11 @@ add_test(NAME tools.callgrind_budget
 set_tests_properties(tools.callgrind_budget PROPERTIES
   LABELS "unit;tools"
   ENVIRONMENT "VISFORCE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# The memory report per module (tools/scripts/memory_report.py), on a synthetic map file.
+add_test(NAME tools.memory_report
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v test_memory_report
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(tools.memory_report PROPERTIES
+  LABELS "unit;tools"
+  ENVIRONMENT "VISFORCE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

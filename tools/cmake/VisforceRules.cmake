@@ -188,6 +188,8 @@ endfunction()
 #   - writes <target>.bin (raw image for flashing),
 #   - prints text/data/bss and the use of each memory region against its budget, failing the
 #     build when over (tools/scripts/size_report.py),
+#   - writes <target>.memory.txt: static flash and RAM per module from the map file, with the
+#     board's limits (tools/scripts/memory_report.py),
 #   - fails the build if the image contains an allocator or exception-runtime symbol
 #     (tools/scripts/check_elf_symbols.py).
 function(visforce_firmware_image target)
@@ -210,8 +212,11 @@ function(visforce_firmware_image target)
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/scripts/size_report.py
             --readelf arm-none-eabi-readelf --elf ${elf} ${region_args}
             --out ${bin_dir}/${target}.size.txt
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/scripts/memory_report.py
+            --map ${bin_dir}/${target}.map --image ${target}.elf ${region_args}
+            --out ${bin_dir}/${target}.memory.txt
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/scripts/check_elf_symbols.py
             --nm ${CMAKE_NM} ${elf}
-    COMMENT "Image checks for ${target}: .bin, size against budget, no heap or exception symbols"
+    COMMENT "Image checks for ${target}: .bin, size against budget, memory per module, no heap or exception symbols"
     VERBATIM)
 endfunction()

@@ -1,14 +1,11 @@
-// Fixed-count driver for instruction counts of the control partition's stages under callgrind
+// Fixed-count driver for instruction counts of the partition steps under callgrind
 // (tools/scripts/callgrind_budget.py runs it with N+1 and 1 iterations and takes the difference):
-//   callgrind_control KERNEL N [TASK_FILE]
-// Kernels:
-//   force_pipeline     ForcePipeline::step: bias, tool gravity, Butterworth, (A.15)
+//   callgrind_steps KERNEL N [TASK_FILE]
+// KERNEL is one of step_kernels.hpp (the same kernels the Cortex-M7 counts under QEMU), or a
+// host-only one:
 //   schunk_cycle       SchunkDriver::cycle with the reply to the previous request waiting:
 //                      poll, decode two frames, wrench (gain · gauges), next request
 //   hybrid_controller  compute_command for the first subtask of TASK_FILE (Table 3.1)
-//   task_twist         task_twist_to_joint_velocities: J_ee, (A.9), damped solve, scaling
-//   safety_check       SafetySupervisor::check on a nominal contour-following cycle
-//   stage_monitor      one cycle of timing accounting: release, six stages, cycle, policy
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -18,14 +15,8 @@
 #include <string>
 
 #include "../unit/hal_schunk/schunk_fuzz_harness.hpp"
-#include "core/butterworth.hpp"
-#include "core/frames.hpp"
-#include "force/force_pipeline.hpp"
-#include "robot/joint_velocity.hpp"
-#include "robot/kuka361.hpp"
-#include "rt/stage_monitor.hpp"
-#include "safety/supervisor.hpp"
 #include "schunk/driver.hpp"
+#include "step_kernels.hpp"
 #include "tff/hybrid_controller.hpp"
 #include "tff/task_parser.hpp"
 
@@ -125,26 +116,19 @@ tff::Program g_program;
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr,
-                 "usage: callgrind_control force_pipeline|schunk_cycle|task_twist|safety_check|"
-                 "stage_monitor N\n       callgrind_control hybrid_controller N TASK_FILE\n");
+    std::fprintf(stderr, "usage: callgrind_steps KERNEL N [TASK_FILE]\n  kernels:");
+    for (int k = 0; k < static_cast<int>(timing::StepKernel::count); ++k) {
+      std::fprintf(stderr, " %s", timing::to_string(static_cast<timing::StepKernel>(k)));
+    }
+    std::fprintf(stderr, " schunk_cycle hybrid_controller (with TASK_FILE)\n");
     return 2;
   }
   const char* kernel = argv[1];
   const long n = std::atol(argv[2]);
   double acc = 0.0;
-  JointVec q;
-  q << 0.3, 0.4, 1.0, -0.2, 0.6, 0.5;
 
-  if (std::strcmp(kernel, "force_pipeline") == 0) {
-    force::ForceCalibration cal;
-    cal.tool = {1.2, Vec3(0, 0, 60)};
-    force::ForcePipeline pipe(cal, *butterworth_lowpass2(100.0, 2.5));
-    Wrench raw;
-    raw << 1, 2, 20, 100, -50, 3;
-    const Mat3 R = rot_x(3.0);
-    const Pose T_fs_tf = planar_pose(0, 0, 0.5, 150);
-    for (long i = 0; i < n; ++i, raw(2) += 1e-3) acc += pipe.step(raw, R, T_fs_tf)->W_tf(2);
+  if (const timing::StepKernel k = timing::kernel_named(kernel); k != timing::StepKernel::count) {
+    acc = timing::run_kernel(k, n);
   } else if (std::strcmp(kernel, "schunk_cycle") == 0) {
     if (schunk_cycle(n, acc) != 0) return 1;
   } else if (std::strcmp(kernel, "hybrid_controller") == 0) {
@@ -158,52 +142,6 @@ int main(int argc, char** argv) {
       const tff::ControllerOutput out = tff::compute_command(g_program.subtasks[0], in);
       acc += out.V_tf_cmd(1);
       in.V_tf_cmd_prev = out.V_tf_cmd;
-    }
-  } else if (std::strcmp(kernel, "task_twist") == 0) {
-    const robot::Kuka361 model;
-    const Pose T_ee_tf = planar_pose(0, 0, 0.3, 120);
-    Twist V;
-    V << 25, 0.4, 0, 0, 0, 0.05;
-    for (long i = 0; i < n; ++i, q(0) += 1e-7) {
-      acc += robot::task_twist_to_joint_velocities(model, q, T_ee_tf, V, JointVec::Ones()).qdot(0);
-    }
-  } else if (std::strcmp(kernel, "safety_check") == 0) {
-    safety::SafetySupervisor sup;
-    safety::TaskLimits limits;
-    limits.vision.required = true;
-    limits.contact.required = true;
-    sup.set_task_limits(limits, 0);
-    safety::SafetyInputs in;
-    in.ft.sequence = 1;
-    in.ft.status = sk::SchunkStatus::ok;
-    in.ft.age_us = 9'000;
-    in.ft.W_fs_raw = Wrench::Constant(12.0);
-    in.ft.W_fs = Wrench::Constant(10.0);
-    in.W_tf << 0, 30, 0, 0, 0, 0;
-    in.q = q;
-    in.qdot = in.qdot_cmd = JointVec::Constant(0.05);
-    in.V_tf_cmd << 25, 0, 0, 0, 0, 0.1;
-    in.vision = {true, 50'000};
-    for (long i = 0; i < n; ++i) {
-      in.cycle = static_cast<std::uint64_t>(i);
-      in.now_us = i * 10'000;
-      const safety::SafetyVerdict v = sup.check(in);
-      acc += v.speed_scale + (v.tripped ? 1e6 : 0.0);
-    }
-  } else if (std::strcmp(kernel, "stage_monitor") == 0) {
-    rt::ControlMonitor monitor(rt::kControlBudget);
-    rt::DegradationPolicy policy;
-    for (long i = 0; i < n; ++i) {
-      const TimeUs t = i * 10'000;
-      monitor.release(t);
-      monitor.begin_cycle(t);
-      TimeUs now = t;
-      for (std::size_t s = 0; s < rt::ControlMonitor::kStages; ++s) {
-        now += 10 + static_cast<TimeUs>(s) + i % 7;
-        monitor.end_stage(static_cast<rt::ControlStage>(s), now);
-      }
-      const rt::CycleReport r = monitor.end_cycle(now);
-      acc += static_cast<double>(policy.update(r.overrun, r.cycle).consecutive_overruns) + r.duration_us;
     }
   } else {
     std::fprintf(stderr, "unknown kernel %s\n", kernel);
