@@ -54,6 +54,7 @@ const char* to_string(VisionStage s) {
   switch (s) {
     case VisionStage::grab: return "grab";
     case VisionStage::isef_scan: return "isef_scan";
+    case VisionStage::relative_area: return "relative_area";
     case VisionStage::fits: return "fits";
     case VisionStage::geometry: return "geometry";
     case VisionStage::matching: return "matching";

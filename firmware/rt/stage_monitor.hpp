@@ -115,7 +115,7 @@ struct PartitionBudget {
 
 /// Stages of one control cycle, in execution order.
 enum class ControlStage : std::uint8_t {
-  force_acquisition = 0,  ///< SCHUNK driver cycle (CAN) + force pipeline (bias, gravity, filter, screw transform)
+  force_acquisition = 0,  ///< SCHUNK driver cycle (CAN) + force pipeline (bias, gravity, filter)
   kinematics,             ///< forward kinematics and Jacobians
   hybrid_controller,      ///< task executor: Table 3.1, shared forms, tracking, until-conditions
   safety,                 ///< SafetySupervisor::check
@@ -124,45 +124,51 @@ enum class ControlStage : std::uint8_t {
   count,
 };
 
-/// Stages of one vision cycle, in execution order.
+/// Stages of one vision cycle, in execution order. A cycle runs either the contour front end
+/// (isef_scan, fits) or relative_area; stages a cycle does not run are simply not recorded.
 enum class VisionStage : std::uint8_t {
-  grab = 0,     ///< newest complete frame, its exposure stamp, pose at that stamp
-  isef_scan,    ///< ISEF edge search on the scan lines with the tracking window
-  fits,         ///< tangent line fit, corner check
-  geometry,     ///< camera model and contour frame chain, path log append
-  matching,     ///< predicted tool pose, nearest logged entry
-  feedforward,  ///< curvature estimate and feedforward (optional)
-  logging,      ///< vision output, log record (optional)
+  grab = 0,       ///< newest complete frame, its exposure stamp, pose at that stamp
+  isef_scan,      ///< ISEF edge search on the scan lines with the tracking window (contour skills)
+  relative_area,  ///< relative-area features of the alignment skills (instead of isef_scan, fits)
+  fits,           ///< tangent line fit, corner check
+  geometry,       ///< camera model and contour frame chain, path log append
+  matching,       ///< predicted tool pose, nearest logged entry
+  feedforward,    ///< curvature estimate and feedforward (optional)
+  logging,        ///< vision output, log record (optional)
   count,
 };
 
 const char* to_string(ControlStage s);
 const char* to_string(VisionStage s);
 
+// Budgets in µs on the STM32H743 at 400 MHz: Cortex-M7 instruction counts measured under QEMU
+// (test/target, `steps`), times 1.5 cycles per instruction, times a margin of about 4 for memory
+// wait states, interrupts and input variation; docs/timing.md has the table.
 inline constexpr PartitionBudget<ControlStage> kControlBudget{
     "control",
     10'000,  // 100 Hz
     600,
     {
-        {"force_acquisition", 80, false},
-        {"kinematics", 40, false},
+        {"force_acquisition", 50, false},
+        {"kinematics", 60, false},
         {"hybrid_controller", 40, false},
         {"safety", 20, false},
-        {"outputs", 200, false},
-        {"logging", 40, true},
+        {"outputs", 250, false},
+        {"logging", 20, true},
     }};
 
 inline constexpr PartitionBudget<VisionStage> kVisionBudget{
     "vision",
     40'000,  // 25 Hz
-    5'000,
+    10'000,
     {
         {"grab", 300, false},
-        {"isef_scan", 600, false},
-        {"fits", 300, false},
-        {"geometry", 100, false},
-        {"matching", 400, false},
-        {"feedforward", 200, true},
+        {"isef_scan", 1'000, false},
+        {"relative_area", 6'000, false},
+        {"fits", 400, false},
+        {"geometry", 50, false},
+        {"matching", 300, false},
+        {"feedforward", 50, true},
         {"logging", 100, true},
     }};
 

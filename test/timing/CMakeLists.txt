@@ -24,6 +24,11 @@ target_link_libraries(callgrind_core PRIVATE visforce_step_kernels)
 add_test(NAME timing.callgrind_core.smoke COMMAND callgrind_core solve_damped 10)
 set_tests_properties(timing.callgrind_core.smoke PROPERTIES LABELS "timing" TIMEOUT 60)
 
+# Every partition step of step_kernels.hpp, in wall time.
+if(TARGET bench_steps)
+  target_link_libraries(bench_steps PRIVATE visforce_step_kernels)
+endif()
+
 # The emulator's world (plant and sensors).
 if(TARGET bench_world)
   target_link_libraries(bench_world PRIVATE visforce_emu_plant visforce_emu_camera visforce_emu_ft_noise)

@@ -124,8 +124,8 @@ TEST(PartitionBudget, TablesAreConsistentAndNamedInOrder) {
   }
   // Issue 9's stage lists, and the book's C40 (10-15 ms per image) far above our vision budget.
   EXPECT_EQ(kControlBudget.kStages, 6u);
-  EXPECT_EQ(kVisionBudget.kStages, 7u);
-  EXPECT_LT(kVisionBudget.cycle_budget_us, 10'000u);
+  EXPECT_EQ(kVisionBudget.kStages, 8u);
+  EXPECT_LE(kVisionBudget.cycle_budget_us, 10'000u);
 }
 
 TEST(PartitionBudget, InconsistentTablesAreRecognised) {
@@ -258,8 +258,8 @@ TEST(PartitionMonitor, VisionPartitionUsesItsOwnTable) {
   m.release(0);
   m.begin_cycle(0);
   m.end_stage(VisionStage::grab, 100);
-  m.end_stage(VisionStage::isef_scan, 1'100);  // 1000 > 600
-  const CycleReport r = m.end_cycle(1'200);
+  m.end_stage(VisionStage::isef_scan, 1'200);  // 1100 > 1000
+  const CycleReport r = m.end_cycle(1'300);
   EXPECT_EQ(r.stage_overruns, 1u << static_cast<int>(VisionStage::isef_scan));
   EXPECT_FALSE(r.overrun);
   EXPECT_STREQ(m.budget()[VisionStage::feedforward].name, "feedforward");
