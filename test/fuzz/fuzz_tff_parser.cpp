@@ -5,6 +5,8 @@
 //   - a failed parse leaves an empty program and an error with a position and a message;
 //   - a successful parse prints (UTF-8 and ASCII) to text that parses back to an equal
 //     program (the normalised form is a fixed point);
+//   - every parsed subtask passes validate() unchanged (the controller's precondition, which
+//     the parser promises), and the task blocks stay inside the subtask list;
 //   - the controller and the sequencer run on every parsed subtask and command finite twists.
 #include <cmath>
 #include <cstddef>
@@ -48,6 +50,14 @@ void round_trip(bool ascii) {
   require(g_second == g_first);
 }
 
+void check_specs() {
+  for (int i = 0; i < g_first.subtask_count; ++i) {
+    SubtaskSpec copy = g_first.subtasks[i];
+    require(validate(copy).ok());
+    require(copy == g_first.subtasks[i]);
+  }
+}
+
 void run_controller(const std::uint8_t* data, std::size_t size) {
   // Inputs derived from the input bytes, so that different programs see different signals.
   TaskInputs in;
@@ -83,6 +93,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   require(g_first.subtask_count > 0 && g_first.task_count > 0);
+  check_specs();
   round_trip(false);
   round_trip(true);
   run_controller(data, size);
