@@ -84,38 +84,43 @@ if(VISFORCE_HOST_CXX)
   add_custom_target(pil_reference ALL DEPENDS ${pil_reference})
 endif()
 
+# visforce_target_test(<name> REQUIRES <variable>... MESSAGE <what to install> COMMAND ...)
+# A target test, or a test reporting SKIPPED with the message when a required tool is missing.
+function(visforce_target_test name)
+  cmake_parse_arguments(T "" "MESSAGE" "REQUIRES;COMMAND" ${ARGN})
+  foreach(v IN LISTS T_REQUIRES)
+    if(NOT ${v})
+      add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: ${T_MESSAGE}")
+      set_tests_properties(${name} PROPERTIES LABELS "target" SKIP_REGULAR_EXPRESSION "SKIPPED:")
+      return()
+    endif()
+  endforeach()
+  add_test(NAME ${name} COMMAND ${T_COMMAND})
+  set_tests_properties(${name} PROPERTIES LABELS "target" TIMEOUT 120)
+endfunction()
+
 find_program(VALGRIND_EXECUTABLE valgrind)
-if(QEMU_SYSTEM_ARM AND VISFORCE_HOST_CXX)
-  set(pil_args)
-  if(VALGRIND_EXECUTABLE)
-    set(pil_args --valgrind ${VALGRIND_EXECUTABLE})
-  endif()
-  add_test(NAME target.pil_semihosting_echo
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_pil_echo.py
-            --qemu ${QEMU_SYSTEM_ARM} --machine ${VISFORCE_QEMU_MACHINE}
-            --elf $<TARGET_FILE:semihosting-echo> --reference ${pil_reference}
-            --records 1000 --work ${CMAKE_CURRENT_BINARY_DIR}/pil_echo ${pil_args})
-  set_tests_properties(target.pil_semihosting_echo PROPERTIES LABELS "target" TIMEOUT 120)
-else()
-  add_test(NAME target.pil_semihosting_echo
-    COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: qemu-system-arm or a host C++ compiler not found; install qemu-system-arm and g++ for the PIL transport test")
-  set_tests_properties(target.pil_semihosting_echo PROPERTIES LABELS "target" SKIP_REGULAR_EXPRESSION "SKIPPED:")
+set(pil_args)
+if(VALGRIND_EXECUTABLE)
+  set(pil_args --valgrind ${VALGRIND_EXECUTABLE})
 endif()
+visforce_target_test(target.pil_semihosting_echo
+  REQUIRES QEMU_SYSTEM_ARM VISFORCE_HOST_CXX
+  MESSAGE "qemu-system-arm or a host C++ compiler not found; install qemu-system-arm and g++ for the PIL transport test"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_pil_echo.py
+          --qemu ${QEMU_SYSTEM_ARM} --machine ${VISFORCE_QEMU_MACHINE}
+          --elf $<TARGET_FILE:semihosting-echo> --reference ${pil_reference}
+          --records 1000 --work ${CMAKE_CURRENT_BINARY_DIR}/pil_echo ${pil_args})
 
 # Thumb-2 instruction counts of the partition steps (test/timing/step_kernels.hpp) on the
 # Cortex-M7 under QEMU -icount, next to their x86-64 counts (docs/timing.md).
-if(QEMU_SYSTEM_ARM)
-  add_test(NAME target.step_instruction_counts
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_pil_echo.py --mode steps
-            --qemu ${QEMU_SYSTEM_ARM} --machine ${VISFORCE_QEMU_MACHINE}
-            --elf $<TARGET_FILE:semihosting-echo> --work ${CMAKE_CURRENT_BINARY_DIR}/pil_steps
-            --budgets ${PROJECT_SOURCE_DIR}/test/timing/instruction_budgets.json
-            --expect-steps fk kinematics dls_solve dls_solve_damped task_twist force_pipeline
-                           safety_check stage_monitor isef_scan tangent_fit contour_geometry
-                           curvature relative_area)
-  set_tests_properties(target.step_instruction_counts PROPERTIES LABELS "target" TIMEOUT 120)
-else()
-  add_test(NAME target.step_instruction_counts
-    COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: qemu-system-arm not found; install qemu-system-arm to count the steps' instructions on the Cortex-M7")
-  set_tests_properties(target.step_instruction_counts PROPERTIES LABELS "target" SKIP_REGULAR_EXPRESSION "SKIPPED:")
-endif()
+visforce_target_test(target.step_instruction_counts
+  REQUIRES QEMU_SYSTEM_ARM
+  MESSAGE "qemu-system-arm not found; install qemu-system-arm to count the steps' instructions on the Cortex-M7"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_pil_echo.py --mode steps
+          --qemu ${QEMU_SYSTEM_ARM} --machine ${VISFORCE_QEMU_MACHINE}
+          --elf $<TARGET_FILE:semihosting-echo> --work ${CMAKE_CURRENT_BINARY_DIR}/pil_steps
+          --budgets ${PROJECT_SOURCE_DIR}/test/timing/instruction_budgets.json
+          --expect-steps fk kinematics dls_solve dls_solve_damped task_twist force_pipeline
+                         safety_check stage_monitor isef_scan tangent_fit contour_geometry
+                         curvature relative_area)

@@ -107,14 +107,23 @@ def run_qemu(args, append: str) -> str | None:
     return console
 
 
-def steps(args) -> int:
-    console = run_qemu(args, "steps")
+def run_target(args, append: str, pattern: str, what: str):
+    """Runs QEMU and returns the match of `pattern` in its console, or None (reported)."""
+    console = run_qemu(args, append)
     if console is None:
-        return 1
-    m = re.search(r"steps done, cpu_hz=(\d+)", console)
+        return None
+    m = re.search(pattern, console)
     if not m:
-        print("run_pil_echo: the step counts did not finish", file=sys.stderr)
+        print(f"run_pil_echo: {what}", file=sys.stderr)
+        return None
+    return console, m
+
+
+def steps(args) -> int:
+    found = run_target(args, "steps", r"steps done, cpu_hz=(\d+)", "the step counts did not finish")
+    if found is None:
         return 1
+    console, m = found
     per_tick = 1e9 / int(m.group(1)) / (1 << ICOUNT_SHIFT)
     host = json.loads(args.budgets.read_text())["steps"] if args.budgets else {}
     counts = {}
@@ -130,7 +139,7 @@ def steps(args) -> int:
             failures.append(f"{name}: no instructions counted")
     if not counts:
         failures.append("no step counts in the console output")
-    missing = sorted(set(host) & set(args.expect_steps or []) - set(counts))
+    missing = sorted(set(args.expect_steps or []) - set(counts))
     failures += [f"{name}: not counted on the target" for name in missing]
     (args.work / "step_counts.json").write_text(json.dumps(counts, indent=2) + "\n")
     for f in failures:
@@ -168,14 +177,12 @@ def main() -> int:
     make_input(inp, args.records)
 
     subprocess.run([str(args.reference), str(inp), str(host_out)], check=True)
-    console = run_qemu(args, f"in={inp.name} out={target_out.name}")
-    if console is None:
+    found = run_target(args, f"in={inp.name} out={target_out.name}",
+                       r"records=(\d+) refused=(\d+) kernel_ticks=(\d+) cpu_hz=(\d+)",
+                       "no result line from the target")
+    if found is None:
         return 1
-    m = re.search(r"records=(\d+) refused=(\d+) kernel_ticks=(\d+) cpu_hz=(\d+)", console)
-    if not m:
-        print("run_pil_echo: no result line from the target", file=sys.stderr)
-        return 1
-    records, refused, ticks, cpu_hz = map(int, m.groups())
+    records, refused, ticks, cpu_hz = map(int, found[1].groups())
 
     target = read_records(target_out, N_OUT)
     host = read_records(host_out, N_OUT)

@@ -44,38 +44,36 @@ visforce::pil::ForceKernel g_kernel;
   sh::exit(false);
 }
 
-/// Copies the value of `key` (up to the next space) out of the command line.
-bool argument(const char* cmdline, const char* key, char* out, std::size_t capacity) {
+/// What follows `prefix` in the first space-separated word of the command line that starts
+/// with it, or null.
+const char* after_prefix(const char* cmdline, const char* prefix) {
   for (const char* s = cmdline; *s; ++s) {
     if (s != cmdline && s[-1] != ' ') continue;
     const char* a = s;
-    const char* k = key;
+    const char* k = prefix;
     while (*k && *a == *k) {
       ++a;
       ++k;
     }
-    if (*k != '\0') continue;
-    std::size_t n = 0;
-    while (*a && *a != ' ' && n + 1 < capacity) out[n++] = *a++;
-    out[n] = '\0';
-    return n > 0;
+    if (*k == '\0') return a;
   }
-  return false;
+  return nullptr;
 }
 
-/// True when `word` is one of the space-separated words of the command line.
+/// Copies the value of `key` (up to the next space) out of the command line.
+bool argument(const char* cmdline, const char* key, char* out, std::size_t capacity) {
+  const char* a = after_prefix(cmdline, key);
+  if (a == nullptr) return false;
+  std::size_t n = 0;
+  while (*a && *a != ' ' && n + 1 < capacity) out[n++] = *a++;
+  out[n] = '\0';
+  return n > 0;
+}
+
+/// True when `word` is a whole word of the command line.
 bool has_word(const char* cmdline, const char* word) {
-  for (const char* s = cmdline; *s; ++s) {
-    if (s != cmdline && s[-1] != ' ') continue;
-    const char* a = s;
-    const char* w = word;
-    while (*w && *a == *w) {
-      ++a;
-      ++w;
-    }
-    if (*w == '\0' && (*a == '\0' || *a == ' ')) return true;
-  }
-  return false;
+  const char* a = after_prefix(cmdline, word);
+  return a != nullptr && (*a == '\0' || *a == ' ');
 }
 
 std::uint32_t systick() { return cm7::reg(cm7::kSysTickVal) & kSysTickMask; }
