@@ -13,8 +13,10 @@ set(CMAKE_NM arm-none-eabi-nm CACHE FILEPATH "nm")
 set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 
 set(VISFORCE_CPU_FLAGS "-mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard")
-set(CMAKE_C_FLAGS_INIT "${VISFORCE_CPU_FLAGS} -ffunction-sections -fdata-sections")
-set(CMAKE_CXX_FLAGS_INIT "${VISFORCE_CPU_FLAGS} -ffunction-sections -fdata-sections")
+# -ffp-contract=off: no fused multiply-add, so the board computes the same doubles as the host
+# (processor-in-the-loop compares them; x86-64 without -mfma never fuses).
+set(CMAKE_C_FLAGS_INIT "${VISFORCE_CPU_FLAGS} -ffunction-sections -fdata-sections -ffp-contract=off")
+set(CMAKE_CXX_FLAGS_INIT "${VISFORCE_CPU_FLAGS} -ffunction-sections -fdata-sections -ffp-contract=off")
 set(CMAKE_ASM_FLAGS_INIT "${VISFORCE_CPU_FLAGS}")
 set(CMAKE_EXE_LINKER_FLAGS_INIT
     "${VISFORCE_CPU_FLAGS} --specs=nano.specs -nostartfiles -Wl,--gc-sections -Wl,--print-memory-usage")
