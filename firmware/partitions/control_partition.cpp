@@ -1,10 +1,349 @@
 #include "partitions/control_partition.hpp"
 
+#include <cmath>
+
 namespace visforce::partitions {
 
-void ControlPartition::step(TimeUs now_us) {
+namespace {
+
+using hal::kuka361::DriveState;
+using hal::schunk::SchunkStatus;
+
+// Whether a startup failure of the SCHUNK driver is final (no retry left).
+bool sensor_start_failed(SchunkStatus s) {
+  return s == SchunkStatus::startup_timeout || s == SchunkStatus::calibration_rejected ||
+         s == SchunkStatus::unsupported_units || s == SchunkStatus::invalid_calibration;
+}
+
+bool terminal(ControlPhase p) {
+  return p == ControlPhase::finished || p == ControlPhase::stopped || p == ControlPhase::error;
+}
+
+// Rotation of `T` about its own z axis by `angle` (the variable relation, §6.4.1 footnote 3).
+Pose turn_about_z(const Pose& T, double angle) {
+  Pose out = T;
+  out.linear() = T.linear() * rot_z(angle);
+  return out;
+}
+
+}  // namespace
+
+ControlPartition::ControlPartition(hal::Hal& hal, Channels& channels, const FirmwareConfig& config,
+                                   const DeviceConfig& devices, const SkillRegistry& skills)
+    : hal_(hal),
+      ch_(channels),
+      cfg_(config),
+      skills_(skills),
+      robot_(config.robot.signs),
+      drives_(hal.analog_out, hal.encoders, hal.digital_io, hal.watchdog, devices.drives),
+      schunk_(hal.can, devices.schunk) {
+  const double rate = config.control.rate_hz > 0.0 ? config.control.rate_hz : kRateHz;
+  period_us_ = static_cast<TimeUs>(std::llround(1e6 / rate));
+  const auto filter = butterworth_lowpass2(rate, config.force.filter_cutoff_hz);
+  pipeline_ = force::ForcePipeline(config.force.calibration,
+                                   filter.ok() ? filter.value() : BiquadCoefficients{});
+  sequencer_.max_feature_age_us = config.control.controller.max_feature_age_us;
+  T_ee_tf_ = config.tool.T_ee_tcp;
+}
+
+void ControlPartition::stop(StopReason reason, TimeUs now, SkillId skill) {
+  if (terminal(phase_)) return;
+  reason_ = reason;
+  reason_skill_ = skill;
+  switch (reason) {
+    case StopReason::program_finished: phase_ = ControlPhase::finished; break;
+    case StopReason::skill_missing:
+    case StopReason::skill_unknown:
+    case StopReason::no_program: phase_ = ControlPhase::error; break;
+    default: phase_ = ControlPhase::stopped; break;
+  }
+  drives_.request_disable(now);
+  V_tf_cmd_.setZero();
+  qd_cmd_.setZero();
+}
+
+void ControlPartition::process_force(const hal::schunk::FtSample& sample, TimeUs now) {
+  force_status_ = sample.status;
+  const Mat3 R_abs_fs = kin_.T_abs_ee.linear() * cfg_.force.T_ee_fs.linear();
+  if (!sample.valid()) {
+    if (phase_ == ControlPhase::taring || phase_ == ControlPhase::running) {
+      if (++missing_samples_ > cfg_.force.max_missing_samples) stop(StopReason::force_sensor_failed, now);
+    }
+    return;
+  }
+  missing_samples_ = 0;
+  if (phase_ == ControlPhase::taring) {
+    bias_.add(sample.W_fs, R_abs_fs, cfg_.force.calibration.tool, cfg_.force.calibration.gravity_abs);
+    if (bias_.count() >= cfg_.force.tare_samples) {
+      force::ForceCalibration cal = cfg_.force.calibration;
+      cal.bias_fs = bias_.bias().value_or(Wrench::Zero());
+      pipeline_.set_calibration(cal);
+      pipeline_.restart();
+      phase_ = ControlPhase::running;
+    }
+    return;
+  }
+  if (phase_ != ControlPhase::running) return;
+  const Pose T_fs_tf = cfg_.force.T_ee_fs.inverse() * T_ee_tf_;
+  const auto processed = pipeline_.step(sample.W_fs, R_abs_fs, T_fs_tf);
+  if (!processed.ok()) return;
+  W_tf_ = processed->W_tf;
+  W_tf_raw_ = force::wrench_in_task_frame(T_fs_tf, processed->W_fs_contact);  // (A.15)
+  have_force_ = true;
+}
+
+void ControlPartition::step(TimeUs now) {
   ++steps_;
-  last_step_us_ = now_us;
+  last_step_us_ = now;
+  hal_.watchdog.kick(now);
+  skill_out_ = SkillControlOutput{};
+
+  if (steps_ == 1) {
+    started_us_ = now;
+    schunk_.start(now);
+    drives_.request_enable(now);
+    if (cfg_.program == nullptr || cfg_.program->subtask_count == 0) stop(StopReason::no_program, now);
+  }
+
+  // Sensors: joints, kinematics, force.
+  drives_.read_joints(now, q_);
+  kin_ = robot_.kinematics(q_);
+  schunk_.cycle(now);
+  process_force(schunk_.latest(now), now);
+
+  if (phase_ == ControlPhase::starting) {
+    if (schunk_.running() && drives_.state() == DriveState::enabled) {
+      phase_ = ControlPhase::taring;
+      bias_.reset();
+    } else if (sensor_start_failed(schunk_.status())) {
+      stop(StopReason::force_sensor_failed, now);
+    } else if (now - started_us_ > cfg_.control.startup_timeout_us) {
+      stop(schunk_.running() ? StopReason::drives_not_enabled : StopReason::force_sensor_failed, now);
+    }
+  }
+
+  qd_cmd_.setZero();
+  if (phase_ == ControlPhase::running) run_program(now);
+
+  drive_status_ = drives_.step(now, qd_cmd_);
+  if (drive_status_.state == DriveState::tripped && !terminal(phase_)) stop(StopReason::drives_tripped, now);
+  publish(now);
+}
+
+void ControlPartition::enter_subtask(std::uint8_t index, TimeUs now) {
+  active_ = index;
+  spec_ = &cfg_.program->subtasks[index];
+  work_spec_ = *spec_;
+  entered_ = true;
+  T_ee_tf_ = cfg_.frame_origin[index] == TaskFrameOrigin::camera ? cfg_.camera.T_ee_cam : cfg_.tool.T_ee_tcp;
+  tf_rel_angle_ = 0.0;
+  have_tf_position_ = false;
+  skill_ = skill_for(*spec_);
+  hooks_ = nullptr;
+  if (skill_ == SkillId::unknown) {
+    stop(StopReason::skill_unknown, now, skill_);
+  } else if (skill_ != SkillId::none) {
+    hooks_ = skills_.find(skill_);
+    if (hooks_ == nullptr) stop(StopReason::skill_missing, now, skill_);
+  }
+}
+
+void ControlPartition::fill_vision_inputs(TimeUs now) {
+  vision_info_ = ch_.vision.fetch(now, cfg_.control.controller.max_feature_age_us);
+  const VisionResult& v = ch_.vision.value();
+  const bool have = vision_info_.status != rt::ReadStatus::no_data && v.subtask == active_;
+  for (int i = 0; i < tff::kAxisCount; ++i) {
+    tff::FeatureInput& f = inputs_.feature[i];
+    f.valid = have && v.feature_valid[i];
+    f.value = f.valid ? v.feature[i] : 0.0;
+    f.age_us = vision_info_.age;
+    const bool ff = have && vision_info_.usable() && v.feedforward_valid[i];
+    inputs_.feedforward[i] = ff ? v.feedforward[i] : 0.0;
+    inputs_.feedforward_valid[i] = ff;
+  }
+}
+
+void ControlPartition::apply_setpoint_scale(const Vec6& scale) {
+  for (int i = 0; i < tff::kAxisCount; ++i) {
+    const tff::DirectionSpec& d = spec_->dir[i];
+    tff::DirectionSpec& w = work_spec_.dir[i];
+    w.velocity = d.velocity * scale(i);
+    w.force.setpoint = d.force.setpoint * scale(i);
+    w.vision.setpoint = d.vision.setpoint * scale(i);
+  }
+}
+
+void ControlPartition::run_program(TimeUs now) {
+  const tff::Program& program = *cfg_.program;
+  inputs_.W_tf = W_tf_;
+  inputs_.V_tf_cmd_prev = V_tf_cmd_;
+  inputs_.path_length_mm = path_length_mm_;
+  fill_vision_inputs(now);
+
+  if (!program_started_) {
+    program_started_ = true;
+    sequencer_.start(program, inputs_, now);
+    enter_subtask(sequencer_.active(), now);
+    if (phase_ != ControlPhase::running) return;
+  }
+  const tff::SequencerStep seq = sequencer_.step(program, inputs_, now);
+  switch (seq.phase) {
+    case tff::SequencerPhase::finished: stop(StopReason::program_finished, now); return;
+    case tff::SequencerPhase::aborted: stop(StopReason::program_aborted, now); return;
+    case tff::SequencerPhase::timed_out: stop(StopReason::subtask_timeout, now); return;
+    default: break;
+  }
+  if (seq.transitioned) {
+    enter_subtask(seq.active, now);
+    if (phase_ != ControlPhase::running) return;
+    fill_vision_inputs(now);  // a result for the previous subtask no longer applies
+  }
+
+  // The cycle's context for the skill.
+  const tff::ConditionContext cc = sequencer_.context(inputs_, now);
+  ctx_.now_us = now;
+  ctx_.dt_s = static_cast<double>(period_us_) * 1e-6;
+  ctx_.config = &cfg_;
+  ctx_.spec = spec_;
+  ctx_.subtask = active_;
+  ctx_.entered = entered_;
+  ctx_.subtask_time_s = cc.elapsed_s;
+  ctx_.relative_distance_mm = cc.relative_distance_mm;
+  ctx_.q = q_;
+  ctx_.T_abs_ee = kin_.T_abs_ee;
+  ctx_.T_ee_tf = T_ee_tf_;
+  ctx_.T_abs_tf = kin_.T_abs_ee * T_ee_tf_;
+  ctx_.W_tf = W_tf_;
+  ctx_.W_tf_raw = W_tf_raw_;
+  ctx_.V_tf_cmd_prev = V_tf_cmd_;
+  ctx_.vision = vision_info_.status == rt::ReadStatus::no_data ? nullptr : &ch_.vision.value();
+  ctx_.vision_info = vision_info_;
+
+  if (hooks_ != nullptr && entered_ && hooks_->control_enter != nullptr) {
+    hooks_->control_enter(hooks_->control_state, ctx_);
+  }
+  if (hooks_ != nullptr && hooks_->control_prepare != nullptr) {
+    hooks_->control_prepare(hooks_->control_state, ctx_, inputs_, skill_out_);
+  }
+  apply_setpoint_scale(skill_out_.setpoint_scale);
+  controller_ = tff::compute_command(work_spec_, inputs_, cfg_.control.controller);
+  if (hooks_ != nullptr && hooks_->control_finish != nullptr) {
+    hooks_->control_finish(hooks_->control_state, ctx_, controller_, skill_out_);
+  }
+  entered_ = false;
+  if (skill_out_.fail) {
+    stop(StopReason::skill_failed, now, skill_);
+    return;
+  }
+
+  // Safety: the contact force and the command itself.
+  const double f = W_tf_.head<3>().norm();
+  const double m = W_tf_.tail<3>().norm();
+  if (have_force_ && (f > cfg_.force.force_limit_n || m > cfg_.force.moment_limit_nmm)) {
+    stop(StopReason::force_limit, now);
+    return;
+  }
+  Twist V = controller_.V_tf_cmd + skill_out_.V_tf_add;
+  const bool rotate_ee = skill_out_.ee_rotation;
+  ee_omega_z_ = rotate_ee ? skill_out_.ee_omega_z : 0.0;
+  if (!V.allFinite() || !std::isfinite(ee_omega_z_)) {
+    stop(StopReason::command_invalid, now);
+    return;
+  }
+  if (skill_out_.set_relation) T_ee_tf_ = skill_out_.T_ee_tf;
+
+  // Relation: fixed turns the end effector with the task frame; variable turns the task frame
+  // about its z axis relative to the end effector by what the end effector does not turn.
+  Twist V_robot = V;
+  double relative_rate = 0.0;
+  if (spec_->relation != tff::TaskFrameRelation::fixed) {
+    V_robot(5) = ee_omega_z_;
+    relative_rate = V(5) - ee_omega_z_;
+  }
+  const Twist V_ee = robot::task_twist_to_ee(T_ee_tf_, V_robot);  // (A.9)
+  joint_cmd_ = robot::twist_to_joint_velocities(kin_.J_ee, V_ee, cfg_.robot.limits.qdot_max, cfg_.robot.dls);
+  if (joint_cmd_.status == robot::JointSolveStatus::invalid_input) {
+    stop(StopReason::command_invalid, now);
+    return;
+  }
+  qd_cmd_ = joint_cmd_.qdot;
+  V_tf_cmd_ = V;
+  if (relative_rate != 0.0) {
+    const double angle = relative_rate * static_cast<double>(period_us_) * 1e-6;
+    T_ee_tf_ = turn_about_z(T_ee_tf_, angle);
+    tf_rel_angle_ += angle;
+  }
+}
+
+void ControlPartition::publish(TimeUs now) {
+  const Pose T_abs_tf = kin_.T_abs_ee * T_ee_tf_;
+  const Vec3 p = T_abs_tf.translation();
+  if (phase_ == ControlPhase::running) {
+    if (have_tf_position_) path_length_mm_ += (p - last_tf_position_).norm();
+    last_tf_position_ = p;
+    have_tf_position_ = true;
+  }
+
+  pose_.t_us = now;
+  pose_.q = q_;
+  pose_.T_abs_ee = kin_.T_abs_ee;
+  pose_.T_ee_tf = T_ee_tf_;
+  pose_.W_tf = W_tf_;
+  pose_.V_tf_cmd = V_tf_cmd_;
+  pose_.subtask = active_;
+  pose_.skill = skill_;
+  pose_.phase = phase_;
+  pose_.relation = spec_ != nullptr ? spec_->relation : tff::TaskFrameRelation::fixed;
+  ch_.poses.push(pose_, now);
+
+  ControlRecord& r = record_;
+  r.t_us = now;
+  r.phase = phase_;
+  r.reason = reason_;
+  r.subtask = active_;
+  r.skill = skill_;
+  r.q = q_;
+  r.abs_tf = xyz_angles_from_pose(T_abs_tf);
+  r.abs_ee = xyz_angles_from_pose(kin_.T_abs_ee);
+  r.tf_rel_angle = tf_rel_angle_;
+  r.W_tf_raw = W_tf_raw_;
+  r.W_tf = W_tf_;
+  r.V_tf_cmd = V_tf_cmd_;
+  r.feedforward_mask = 0;
+  for (int i = 0; i < tff::kAxisCount; ++i) {
+    const tff::DirectionSpec* d = spec_ != nullptr ? &spec_->dir[i] : nullptr;
+    const bool ff = d != nullptr && d->feedforward && inputs_.feedforward_valid[i];
+    r.feedforward(i) = ff ? inputs_.feedforward[i] : 0.0;
+    if (ff) r.feedforward_mask |= static_cast<std::uint8_t>(1u << i);
+    r.dir_type[i] = d != nullptr ? static_cast<std::uint8_t>(d->type) : 0;
+    r.dir_form[i] = d != nullptr ? static_cast<std::uint8_t>(tff::form_of(*d)) : 0;
+  }
+  r.flags = controller_.flags;
+  r.ee_omega_z = ee_omega_z_;
+  r.path_length_mm = path_length_mm_;
+  r.relative_distance_mm =
+      program_started_ ? sequencer_.context(inputs_, now).relative_distance_mm : 0.0;
+  r.vision_generation = vision_info_.generation;
+  r.vision_age_us = vision_info_.usable() ? vision_info_.age : -1;
+  r.vision_read = static_cast<std::uint8_t>(vision_info_.status);
+  r.drive_state = static_cast<std::uint8_t>(drive_status_.state);
+  r.force_status = static_cast<std::uint8_t>(force_status_);
+  r.solve_status = static_cast<std::uint8_t>(joint_cmd_.status);
+  r.joint_scale = joint_cmd_.scale;
+  r.event_count = skill_out_.event_count;
+  for (int i = 0; i < kMaxSkillEvents; ++i) {
+    r.event_code[i] = skill_out_.events[i].code;
+    r.event_value[i] = skill_out_.events[i].value;
+  }
+  ch_.control_log.push(r, now);
+
+  status_.phase = phase_;
+  status_.reason = reason_;
+  status_.skill = reason_skill_;
+  status_.subtask = active_;
+  status_.steps = steps_;
+  status_.path_length_mm = path_length_mm_;
+  ch_.status.write(status_, now);
 }
 
 }  // namespace visforce::partitions

@@ -1,10 +1,116 @@
 #include "partitions/vision_partition.hpp"
 
+#include <cmath>
+
+#include "partitions/contour_features.hpp"
+
 namespace visforce::partitions {
 
-void VisionPartition::step(TimeUs now_us) {
+VisionPartition::VisionPartition(hal::Hal& hal, Channels& channels, const FirmwareConfig& config,
+                                 const SkillRegistry& skills)
+    : grabber_(hal.frame_grabber), ch_(channels), cfg_(config), skills_(skills), robot_(config.robot.signs) {}
+
+void VisionPartition::process_contour(const VisionContext& ctx, VisionResult& r) {
+  vision::ScanConfig sc = cfg_.vision.scan;
+  sc.principal.c_x = cfg_.camera.intrinsics.c_x - ctx.window_u0;
+  sc.principal.c_y = cfg_.camera.intrinsics.c_y - ctx.window_v0;
+  scan_ = vision::scan_contour(ctx.image, sc);
+  r.scan_lines = static_cast<std::uint16_t>(sc.n_lines);
+  r.pixels = static_cast<std::uint32_t>(sc.n_lines) * static_cast<std::uint32_t>(ctx.image.width());
+  measure_contour(scan_, cfg_, r.contour);
+  if (!r.contour.valid) {
+    r.status = VisionStatus::scan_failed;
+    return;
+  }
+  const PoseSample& p = ctx.pose_valid ? ctx.pose : ctx.latest;
+  const Pose T_cam_tf = cfg_.camera.T_ee_cam.inverse() * p.T_ee_tf;
+  contour_features(*ctx.spec, r.contour, T_cam_tf.linear().transpose(), T_cam_tf.translation(), r);
+  if (!ctx.pose_valid) return;
+  PathEntry e = offset_contour_entry(r.contour, cfg_, ctx.pose.T_abs_ee, ctx.pose.T_ee_tf, ctx.pose.W_tf);
+  if (!e.valid) {
+    r.status = VisionStatus::bad_geometry;
+    return;
+  }
+  if (last_path_.valid) path_s_ += std::hypot(e.x - last_path_.x, e.y - last_path_.y);
+  e.index = path_count_++;
+  e.s = path_s_;
+  last_path_ = e;
+  r.path = e;
+}
+
+void VisionPartition::step(TimeUs now) {
   ++steps_;
-  last_step_us_ = now_us;
+  last_step_us_ = now;
+  rt::SpscRing<PoseSample, kPoseRingCapacity>::Message m;
+  while (ch_.poses.pop(m)) history_.push(m.value);
+
+  hal::FrameView frame;
+  if (grabber_.acquire_newest(frame) != hal::HalStatus::ok) {
+    ++idle_;
+    return;
+  }
+  VisionContext& ctx = ctx_;
+  ctx.now_us = now;
+  ctx.config = &cfg_;
+  ctx.image = vision::ImageView(frame.pixels, frame.width, frame.height, static_cast<std::ptrdiff_t>(frame.stride));
+  ctx.window_u0 = cfg_.camera.window_u0;
+  ctx.window_v0 = cfg_.camera.window_v0;
+  ctx.exposure_us = frame.exposure_us;
+  ctx.frame_sequence = frame.sequence;
+  const bool have_state = !history_.empty();
+  ctx.latest = have_state ? history_.newest() : PoseSample{};
+  ctx.pose_valid = have_state && history_.at_time(frame.exposure_us, robot_, ctx.pose);
+  if (ctx.pose_valid) ctx.T_abs_cam = ctx.pose.T_abs_ee * cfg_.camera.T_ee_cam;
+
+  // The active subtask decides what to do with the image.
+  VisionMode mode = VisionMode::none;
+  const SkillHooks* hooks = nullptr;
+  const bool running = have_state && ctx.latest.phase == ControlPhase::running && cfg_.program != nullptr &&
+                       ctx.latest.subtask < cfg_.program->subtask_count;
+  if (running) {
+    ctx.subtask = ctx.latest.subtask;
+    ctx.spec = &cfg_.program->subtasks[ctx.subtask];
+    hooks = skills_.find(ctx.latest.skill);
+    if (hooks != nullptr && hooks->vision_process != nullptr) {
+      mode = VisionMode::skill;
+    } else if (uses_vision_features(*ctx.spec) || cfg_.vision.always_scan_contour) {
+      mode = VisionMode::contour;
+    }
+  }
+  ctx.entered = running && (ctx.subtask != last_subtask_ || mode != last_mode_ || ctx.latest.skill != last_skill_);
+  last_subtask_ = running ? ctx.subtask : 0xFF;
+  last_mode_ = mode;
+  last_skill_ = running ? ctx.latest.skill : SkillId::none;
+
+  VisionRecord& rec = record_;
+  rec = VisionRecord{};
+  VisionResult& r = rec.result;
+  r.frame_sequence = frame.sequence;
+  r.exposure_us = frame.exposure_us;
+  r.subtask = ctx.subtask;
+  r.skill = running ? ctx.latest.skill : SkillId::none;
+  r.mode = mode;
+  r.status = mode == VisionMode::none ? VisionStatus::idle : VisionStatus::ok;
+  if (mode != VisionMode::none && !ctx.pose_valid) r.status = VisionStatus::no_pose;
+
+  if (mode == VisionMode::contour) {
+    process_contour(ctx, r);
+  } else if (mode == VisionMode::skill) {
+    if (ctx.entered && hooks->vision_enter != nullptr) hooks->vision_enter(hooks->vision_state, ctx);
+    r.status = VisionStatus::ok;
+    if (!hooks->vision_process(hooks->vision_state, ctx, r)) r.status = VisionStatus::skill_failed;
+  }
+
+  if (mode != VisionMode::none) {
+    r.sequence = ch_.vision.published() + 1;
+    r.completed_us = now;
+    ch_.vision.write(r, frame.exposure_us);
+    ++published_;
+  }
+  rec.pose_valid = ctx.pose_valid;
+  if (ctx.pose_valid) rec.abs_cam = xyz_angles_from_pose(ctx.T_abs_cam);
+  ch_.vision_log.push(rec, now);
+  grabber_.release_processed(false);
 }
 
 }  // namespace visforce::partitions

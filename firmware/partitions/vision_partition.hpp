@@ -1,11 +1,26 @@
 #pragma once
-// Vision partition (25 Hz; 30 Hz and 12.5 Hz configurable): image processing, camera control
-// signals, path logging and matching, feedforward. Talks to the control partition only
-// through rt/ mailboxes. At this stage it only counts its activations.
+// Vision partition (25 Hz; 30 Hz and 12.5 Hz configurable): the TI C40's job in the book
+// (§6.5.1, Appendix D). A plain step over the HAL bundle's frame grabber; it talks to the
+// control partition only through Channels.
+//
+// One step: drain the control partition's pose samples into the history → take the newest
+// complete frame (FrameGrabber) → the control state at its exposure time (PoseHistory) → the
+// active subtask's vision mode: the skill's vision hook, or the generic contour scan (ISEF,
+// TLS tangent, (6.10)-(6.14), features per direction), or nothing → publish the VisionResult
+// stamped with the exposure time → release the frame → push a VisionRecord.
+//
+// A step that finds no new frame publishes nothing (the control partition keeps using the
+// previous result until it goes stale). Static: no allocation, no exceptions.
 
 #include <cstdint>
 
-#include "core/types.hpp"
+#include "partitions/firmware_config.hpp"
+#include "partitions/messages.hpp"
+#include "partitions/pose_history.hpp"
+#include "partitions/skill_hooks.hpp"
+#include "robot/kuka361.hpp"
+#include "visforce/hal/hal.hpp"
+#include "vision/contour_scanner.hpp"
 
 namespace visforce::partitions {
 
@@ -13,15 +28,45 @@ class VisionPartition {
  public:
   static constexpr double kDefaultRateHz = 25.0;
 
+  VisionPartition(hal::Hal& hal, Channels& channels, const FirmwareConfig& config,
+                  const SkillRegistry& skills = builtin_skills());
+
   /// One vision cycle at time `now_us` (monotonic µs).
   void step(TimeUs now_us);
 
   std::uint32_t steps() const { return steps_; }
   TimeUs last_step_us() const { return last_step_us_; }
+  /// Frames processed and results published (steps that found a frame and a mode).
+  std::uint32_t published() const { return published_; }
+  /// Steps that found no new frame.
+  std::uint32_t idle_steps() const { return idle_; }
+  const VisionResult& last_result() const { return record_.result; }
+  const PoseHistory& history() const { return history_; }
 
  private:
+  void process_contour(const VisionContext& ctx, VisionResult& r);
+
+  hal::FrameGrabber& grabber_;
+  Channels& ch_;
+  const FirmwareConfig& cfg_;
+  SkillRegistry skills_;
+  robot::Kuka361 robot_;
+  PoseHistory history_;
+
   std::uint32_t steps_ = 0;
+  std::uint32_t published_ = 0;
+  std::uint32_t idle_ = 0;
   TimeUs last_step_us_ = 0;
+  std::uint8_t last_subtask_ = 0xFF;
+  VisionMode last_mode_ = VisionMode::none;
+  SkillId last_skill_ = SkillId::none;
+
+  VisionContext ctx_{};
+  vision::ContourScan scan_{};
+  PathEntry last_path_{};
+  std::uint32_t path_count_ = 0;
+  double path_s_ = 0.0;
+  VisionRecord record_{};
 };
 
 }  // namespace visforce::partitions

@@ -1,0 +1,89 @@
+#include "partitions/messages.hpp"
+
+#include "partitions/firmware_config.hpp"
+
+namespace visforce::partitions {
+
+const char* to_string(SkillId s) {
+  switch (s) {
+    case SkillId::none: return "none";
+    case SkillId::contour_following: return "contour_following";
+    case SkillId::corner_following: return "corner_following";
+    case SkillId::alignment: return "alignment";
+    case SkillId::guarded_approach: return "guarded_approach";
+    case SkillId::edge_following: return "edge_following";
+    case SkillId::camera_positioning: return "camera_positioning";
+    case SkillId::unknown: return "unknown";
+  }
+  return "unknown";
+}
+
+const char* to_string(ControlPhase p) {
+  switch (p) {
+    case ControlPhase::starting: return "starting";
+    case ControlPhase::taring: return "taring";
+    case ControlPhase::running: return "running";
+    case ControlPhase::finished: return "finished";
+    case ControlPhase::stopped: return "stopped";
+    case ControlPhase::error: return "error";
+  }
+  return "unknown_phase";
+}
+
+const char* to_string(StopReason r) {
+  switch (r) {
+    case StopReason::none: return "none";
+    case StopReason::program_finished: return "program_finished";
+    case StopReason::program_aborted: return "program_aborted";
+    case StopReason::subtask_timeout: return "subtask_timeout";
+    case StopReason::skill_missing: return "skill_missing";
+    case StopReason::skill_unknown: return "skill_unknown";
+    case StopReason::skill_failed: return "skill_failed";
+    case StopReason::no_program: return "no_program";
+    case StopReason::force_sensor_failed: return "force_sensor_failed";
+    case StopReason::force_limit: return "force_limit";
+    case StopReason::drives_tripped: return "drives_tripped";
+    case StopReason::drives_not_enabled: return "drives_not_enabled";
+    case StopReason::command_invalid: return "command_invalid";
+  }
+  return "unknown_stop_reason";
+}
+
+const char* to_string(VisionMode m) {
+  switch (m) {
+    case VisionMode::none: return "none";
+    case VisionMode::contour: return "contour";
+    case VisionMode::skill: return "skill";
+  }
+  return "unknown_vision_mode";
+}
+
+const char* to_string(VisionStatus s) {
+  switch (s) {
+    case VisionStatus::ok: return "ok";
+    case VisionStatus::no_pose: return "no_pose";
+    case VisionStatus::scan_failed: return "scan_failed";
+    case VisionStatus::bad_geometry: return "bad_geometry";
+    case VisionStatus::skill_failed: return "skill_failed";
+    case VisionStatus::idle: return "idle";
+  }
+  return "unknown_vision_status";
+}
+
+const char* to_string(TaskFrameOrigin o) {
+  switch (o) {
+    case TaskFrameOrigin::tool: return "tool";
+    case TaskFrameOrigin::camera: return "camera";
+  }
+  return "unknown_origin";
+}
+
+const char* to_string(ObjectSide s) {
+  switch (s) {
+    case ObjectSide::left: return "left";
+    case ObjectSide::right: return "right";
+  }
+  return "unknown_side";
+}
+
+}  // namespace visforce::partitions
