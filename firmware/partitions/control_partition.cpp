@@ -28,6 +28,15 @@ Pose turn_about_z(const Pose& T, double angle) {
 
 }  // namespace
 
+Pose task_frame_at_entry(const FirmwareConfig& cfg, std::uint8_t subtask) {
+  switch (cfg.frame_origin[subtask]) {
+    case TaskFrameOrigin::camera: return cfg.camera.T_ee_cam;
+    case TaskFrameOrigin::tool_down: return cfg.tool.T_ee_tcp * make_pose(rot_x(3.14159265358979323846), Vec3::Zero());
+    case TaskFrameOrigin::tool: break;
+  }
+  return cfg.tool.T_ee_tcp;
+}
+
 ControlPartition::ControlPartition(hal::Hal& hal, Channels& channels, const FirmwareConfig& config,
                                    const DeviceConfig& devices, const SkillRegistry& skills)
     : hal_(hal),
@@ -135,7 +144,7 @@ void ControlPartition::enter_subtask(std::uint8_t index, TimeUs now) {
   spec_ = &cfg_.program->subtasks[index];
   work_spec_ = *spec_;
   entered_ = true;
-  T_ee_tf_ = cfg_.frame_origin[index] == TaskFrameOrigin::camera ? cfg_.camera.T_ee_cam : cfg_.tool.T_ee_tcp;
+  T_ee_tf_ = task_frame_at_entry(cfg_, index);
   tf_rel_angle_ = 0.0;
   have_tf_position_ = false;
   skill_ = skill_for(*spec_);

@@ -47,6 +47,9 @@ struct DeviceConfig {
   hal::schunk::DriverConfig schunk{};
 };
 
+/// The task frame a subtask starts with (FirmwareConfig::frame_origin).
+Pose task_frame_at_entry(const FirmwareConfig& cfg, std::uint8_t subtask);
+
 class ControlPartition {
  public:
   static constexpr double kRateHz = 100.0;
@@ -65,6 +68,7 @@ class ControlPartition {
   /// The skill a skill_* reason refers to.
   SkillId reason_skill() const { return reason_skill_; }
   const ControlRecord& last_record() const { return record_; }
+  const ControlStatus& status() const { return status_; }
   const hal::schunk::SchunkDriver& force_sensor() const { return schunk_; }
   const hal::kuka361::Kuka361Drives& drives() const { return drives_; }
   const Pose& T_ee_tf() const { return T_ee_tf_; }

@@ -24,8 +24,9 @@ namespace visforce::partitions {
 /// Where a subtask's task frame sits at the start of the subtask (the book moves it from
 /// subtask to subtask, §4.5: at the tool for contact tasks, at the camera for alignment, §5.1).
 enum class TaskFrameOrigin : std::uint8_t {
-  tool,    ///< T_ee_tf = T_ee_tcp
-  camera,  ///< T_ee_tf = T_ee_cam
+  tool,       ///< T_ee_tf = T_ee_tcp: z along the tool axis, back towards the robot
+  tool_down,  ///< T_ee_tcp turned half a turn about its x axis: z out of the end face, into the work
+  camera,     ///< T_ee_tf = T_ee_cam
 };
 const char* to_string(TaskFrameOrigin o);
 

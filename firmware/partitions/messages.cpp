@@ -73,6 +73,7 @@ const char* to_string(VisionStatus s) {
 const char* to_string(TaskFrameOrigin o) {
   switch (o) {
     case TaskFrameOrigin::tool: return "tool";
+    case TaskFrameOrigin::tool_down: return "tool_down";
     case TaskFrameOrigin::camera: return "camera";
   }
   return "unknown_origin";

@@ -1,4 +1,4 @@
-#include "host_emu/sensors/schunk_node.hpp"
+#include "sensors/schunk_node.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>

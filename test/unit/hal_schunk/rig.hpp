@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "hal/posix/inproc_can_bus.hpp"
-#include "host_emu/sensors/schunk_node.hpp"
+#include "sensors/schunk_node.hpp"
 #include "schunk/driver.hpp"
 
 namespace visforce::test {

@@ -1,0 +1,25 @@
+# The emulator's runner (docs/emulator.md, "The runner"): scenario loader, emulated HAL, world
+# integration, lockstep and real-time schedulers, telemetry writer, summary; and the CLI.
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+visforce_host_library(visforce_emu_runner
+  SOURCES
+    scenario.cpp
+    start_pose.cpp
+    world.cpp
+    emu_hal.cpp
+    firmware_setup.cpp
+    recorder.cpp
+    run.cpp
+  INCLUDES ${PROJECT_SOURCE_DIR}/host_emu
+  DEPENDS visforce_partitions visforce_emu_plant visforce_emu_camera visforce_emu_ft_noise
+          visforce_emu_schunk_node visforce_hal_posix tomlplusplus::tomlplusplus
+          nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(visforce_emu_runner PRIVATE VISFORCE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/tools/scripts")
+
+visforce_host_executable(visforce-emu
+  SOURCES main.cpp
+  DEPENDS visforce_emu_runner CLI11::CLI11)

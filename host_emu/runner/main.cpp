@@ -1,0 +1,109 @@
+// visforce-emu: the host emulator's command line (docs/user-guide.md).
+//
+//   visforce-emu run SCENARIO.toml --out DIR [--realtime] [--seed N] [--set key=value ...]
+//   visforce-emu check SCENARIO.toml [--set key=value ...]
+//
+// Exit status: 0 when the run finished and wrote its outputs (whatever the task's outcome,
+// which summary.json and the last line report), 2 for a usage or scenario error, 1 otherwise.
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "runner/firmware_setup.hpp"
+#include "runner/run.hpp"
+#include "runner/scenario.hpp"
+
+namespace {
+
+int check(const std::string& path, const std::vector<std::string>& sets) {
+  using namespace visforce;
+  const emu::Scenario s = emu::load_scenario(path, sets);
+  emu::ImageWindow w;
+  const emu::FirmwareSetup f = emu::make_firmware_setup(s, w, -200.0);
+  std::printf("%s: %s\n", s.name.c_str(), s.description.c_str());
+  std::printf("  book: %s\n", s.book.c_str());
+  std::printf("  subtasks: %d, main: '%s'", f.program->subtask_count, f.main_title.c_str());
+  if (f.normal_axis >= 0) std::printf(" (force %.1f N along %c)", f.desired_force_n, "xyz"[f.normal_axis]);
+  std::printf("\n");
+  const partitions::SkillRegistry reg = partitions::builtin_skills();
+  for (int i = 0; i < f.program->subtask_count; ++i) {
+    const tff::SubtaskSpec& sp = f.program->subtasks[i];
+    const partitions::SkillId id = partitions::skill_for(sp);
+    std::printf("  [%d] %s: task frame %s, frame at %s", i, sp.title.c_str(), tff::to_string(sp.relation),
+                partitions::to_string(f.config.frame_origin[i]));
+    if (id != partitions::SkillId::none) {
+      std::printf(", skill %s (%s)", partitions::to_string(id), reg.find(id) ? "available" : "NOT AVAILABLE");
+    }
+    std::printf("\n");
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"visforce-emu: the firmware partitions closed-loop against a simulated KUKA361, tool, workpiece, camera and F/T sensor"};
+  app.require_subcommand(1);
+
+  std::string scenario, out;
+  std::vector<std::string> sets;
+  bool realtime = false, no_plots = false, quiet = false;
+  std::uint64_t seed = 0;
+  std::uint32_t extra_control = 0, extra_vision = 0;
+  CLI::App* run = app.add_subcommand("run", "run a scenario and write summary.json, CSV logs, can.log and plots into DIR");
+  run->add_option("scenario", scenario, "scenario file (host_emu/scenarios/*.toml)")->required();
+  run->add_option("--out", out, "output directory (created)")->required();
+  run->add_flag("--realtime", realtime, "partitions on periodic threads at their rates (default: lockstep, simulated time)");
+  CLI::Option* seed_opt = run->add_option("--seed", seed, "random seed (camera and force noise, CAN faults); default: scenario.seed");
+  run->add_option("--set", sets, "override any scenario value: key=value (TOML value); task.<axis>.<field>=v edits the main subtask");
+  run->add_flag("--no-plots", no_plots, "do not run the plot script");
+  run->add_flag("--quiet", quiet, "no progress line");
+  run->add_option("--extra-control-us", extra_control, "lockstep: extra execution time charged to every control step");
+  run->add_option("--extra-vision-us", extra_vision, "lockstep: extra execution time charged to every vision step");
+
+  std::string check_scenario;
+  std::vector<std::string> check_sets;
+  CLI::App* chk = app.add_subcommand("check", "load a scenario and its program and list its subtasks and skills");
+  chk->add_option("scenario", check_scenario, "scenario file")->required();
+  chk->add_option("--set", check_sets, "overrides, as for run");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    if (*chk) return check(check_scenario, check_sets);
+    const visforce::emu::Scenario s = visforce::emu::load_scenario(scenario, sets);
+    visforce::emu::RunOptions opt;
+    opt.out_dir = out;
+    opt.realtime = realtime;
+    if (*seed_opt) opt.seed = seed;
+    opt.plots = !no_plots;
+    opt.progress = !quiet;
+    opt.control_extra_us = extra_control;
+    opt.vision_extra_us = extra_vision;
+    const visforce::emu::RunOutcome r = visforce::emu::run_scenario(s, opt);
+    const auto& j = r.summary;
+    std::printf("%s: %s (%s); %.1f s simulated in %.2f s (%.0fx real time); distance %.0f mm",
+                s.name.c_str(), r.outcome.c_str(), r.reason.c_str(), j["sim_time_s"].get<double>(),
+                j["wall_time_s"].get<double>(), j["realtime_factor"].get<double>(), j["distance_mm"].get<double>());
+    if (j["force"]["samples"].get<std::uint64_t>() > 0) {
+      std::printf("; force mean %.1f N (desired %.0f N), rms error %.1f N, contact lost %.2f s",
+                  j["force"]["mean_N"].get<double>(), j["force"]["desired_N"].get<double>(),
+                  j["force"]["rms_error_N"].get<double>(), j["force"]["contact_lost_s"].get<double>());
+    }
+    std::printf("\n  outputs in %s\n", out.c_str());
+    return 0;
+  } catch (const visforce::emu::ScenarioError& e) {
+    std::fprintf(stderr, "visforce-emu: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "visforce-emu: error: %s\n", e.what());
+    return 1;
+  }
+}

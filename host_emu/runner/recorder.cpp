@@ -1,0 +1,351 @@
+#include "runner/recorder.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+#include "tff/task_spec.hpp"
+
+namespace visforce::emu {
+
+namespace {
+
+using partitions::ControlRecord;
+using partitions::VisionRecord;
+using partitions::VisionResult;
+
+void num(std::string& out, double v, int precision) {
+  if (!std::isfinite(v)) {
+    out += "nan";
+    return;
+  }
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, precision);
+  out.append(buf, r.ptr);
+}
+void num(std::string& out, std::int64_t v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+void sep(std::string& out) { out += ','; }
+void time_s(std::string& out, TimeUs t) { num(out, static_cast<double>(t) * 1e-6, 4); }
+
+const char* type_label(std::uint8_t type, std::uint8_t form) {
+  using tff::DirectionForm;
+  switch (static_cast<DirectionForm>(form)) {
+    case DirectionForm::force_vision: return "f+vs";
+    case DirectionForm::force_feedforward: return "f+ff";
+    case DirectionForm::tracking_feedforward: return "tr+ff";
+    case DirectionForm::vision_feedforward: return "vs+ff";
+    case DirectionForm::velocity_feedforward: return "v+ff";
+    case DirectionForm::force_vision_feedforward: return "f+vs+ff";
+    case DirectionForm::plain: break;
+  }
+  switch (static_cast<tff::ControlType>(type)) {
+    case tff::ControlType::velocity: return "v";
+    case tff::ControlType::force: return "f";
+    case tff::ControlType::vision: return "vs";
+    case tff::ControlType::tracking: return "tr";
+  }
+  return "?";
+}
+
+const char* kAxes[6] = {"x", "y", "z", "thx", "thy", "thz"};
+
+// Distance from p to segment ab, and whether the foot lies strictly inside it.
+double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b, double& u) {
+  const Vec2 d = b - a;
+  const double l2 = d.squaredNorm();
+  u = l2 > 0.0 ? (p - a).dot(d) / l2 : 0.0;
+  const double uc = std::clamp(u, 0.0, 1.0);
+  return (a + uc * d - p).norm();
+}
+
+}  // namespace
+
+Recorder::Recorder(const std::string& dir, const Scenario& s, const FirmwareSetup& f, partitions::Channels& ch)
+    : s_(s),
+      f_(f),
+      ch_(ch),
+      control_(dir + "/control.csv"),
+      vision_(dir + "/vision.csv"),
+      path_(dir + "/path.csv"),
+      world_(dir + "/world.csv"),
+      can_(dir + "/can.log"),
+      candump_(can_, "vcan0") {
+  if (!control_ || !vision_ || !path_ || !world_ || !can_) {
+    throw ScenarioError("cannot write the outputs into '" + dir + "'");
+  }
+  control_dt_s_ = 1.0 / f.config.control.rate_hz;
+  std::string h = "t_s,phase,subtask,skill";
+  for (int i = 1; i <= 6; ++i) h += ",q" + std::to_string(i);
+  h += ",x_mm,y_mm,z_mm,ax_rad,ay_rad,az_rad,ee_x_mm,ee_y_mm,ee_z_mm,ee_az_rad,tf_rel_rad";
+  for (const char* c : {"Fx", "Fy", "Fz", "Mx", "My", "Mz"}) h += std::string(",") + c + "_raw";
+  for (const char* c : {"Fx", "Fy", "Fz", "Mx", "My", "Mz"}) h += std::string(",") + c;
+  for (const char* c : {"vx", "vy", "vz", "wx", "wy", "wz"}) h += std::string(",") + c + "_cmd";
+  for (const char* a : kAxes) h += std::string(",type_") + a;
+  for (const char* a : kAxes) h += std::string(",ff_") + a;
+  h += ",ee_omega_z,path_mm,rel_mm,vision_age_ms,vision_gen,joint_scale,flags,drive_state,force_status,events,cost_us\n";
+  control_ << h;
+  h = "t_exp_s,t_done_s,seq,frame,subtask,skill,mode,status,n_found,x_p,theta,x_cam_mm";
+  for (const char* a : kAxes) h += std::string(",f_") + a;
+  for (const char* a : kAxes) h += std::string(",ff_") + a;
+  h += ",path_valid,path_x_mm,path_y_mm,path_theta_rad,path_s_mm,kappa,matched,corner_state,corner_x_mm,corner_y_mm,"
+       "cam_x_mm,cam_y_mm,cam_az_rad,pose_valid,cost_us\n";
+  vision_ << h;
+  path_ << "index,s_mm,x_mm,y_mm,theta_rad,t_exp_s\n";
+  world_ << "t_s,tool_x_mm,tool_y_mm,tool_z_mm,tool_nom_x_mm,tool_nom_y_mm,cam_x_mm,cam_y_mm,cam_z_mm,axis_x_mm,"
+            "axis_y_mm,Fx_abs,Fy_abs,Fz_abs,Fn,Ft,lateral,vertical,path_err_mm,contact_s_mm,powered\n";
+}
+
+void Recorder::on_control(const ControlRecord& r) {
+  ++stats_.control_records;
+  stats_.last_control = r;
+  const std::uint32_t cost = control_cost_us(control_costs, r);
+  if (!measured_) {
+    stats_.control_cost_us.add(cost);
+    if (cost > control_budget_us_) ++stats_.control_over_budget;
+  }
+  const bool main = r.phase == partitions::ControlPhase::running && r.subtask == f_.main_subtask;
+  if (main) {
+    const double t = static_cast<double>(r.t_us) * 1e-6;
+    if (stats_.main_start_s < 0.0) stats_.main_start_s = t;
+    stats_.main_end_s = t;
+    stats_.distance_mm = std::max(stats_.distance_mm, r.relative_distance_mm);
+    main_times_.push_back(r.t_us);
+    if (f_.normal_axis >= 0) {
+      const double F = r.W_tf(f_.normal_axis);
+      const double e = F - f_.desired_force_n;
+      if (stats_.main_samples == 0) stats_.force_min = stats_.force_max = F;
+      ++stats_.main_samples;
+      stats_.force_sum += F;
+      stats_.force_err2 += e * e;
+      stats_.force_max_abs_err = std::max(stats_.force_max_abs_err, std::fabs(e));
+      stats_.force_min = std::min(stats_.force_min, F);
+      stats_.force_max = std::max(stats_.force_max, F);
+      const double sense = f_.desired_force_n >= 0.0 ? 1.0 : -1.0;
+      if (F * sense < 0.1 * std::fabs(f_.desired_force_n)) stats_.contact_lost_s += control_dt_s_;
+    }
+    // The corrected tool pose (6.15), (6.16) in its vector form: the tool centre deflects along
+    // the contact force on the robot by the tool compliance.
+    const Pose T = pose_from_xyz_angles(r.abs_tf);
+    const Vec3 p = T.translation() + T.linear() * r.W_tf.head<3>() * f_.config.tool.compliance_mm_n;
+    tool_corrected_.emplace_back(p.x(), p.y());
+  }
+
+  std::string& l = line_;
+  l.clear();
+  time_s(l, r.t_us);
+  l += ',';
+  l += partitions::to_string(r.phase);
+  sep(l);
+  num(l, r.subtask);
+  sep(l);
+  l += partitions::to_string(r.skill);
+  for (int i = 0; i < 6; ++i) sep(l), num(l, r.q(i), 6);
+  for (int i = 0; i < 3; ++i) sep(l), num(l, r.abs_tf(i), 3);
+  for (int i = 3; i < 6; ++i) sep(l), num(l, r.abs_tf(i), 5);
+  for (int i = 0; i < 3; ++i) sep(l), num(l, r.abs_ee(i), 3);
+  sep(l), num(l, r.abs_ee(5), 5);
+  sep(l), num(l, r.tf_rel_angle, 5);
+  for (int i = 0; i < 6; ++i) sep(l), num(l, r.W_tf_raw(i), i < 3 ? 3 : 1);
+  for (int i = 0; i < 6; ++i) sep(l), num(l, r.W_tf(i), i < 3 ? 3 : 1);
+  for (int i = 0; i < 6; ++i) sep(l), num(l, r.V_tf_cmd(i), i < 3 ? 4 : 6);
+  for (int i = 0; i < 6; ++i) sep(l), l += type_label(r.dir_type[i], r.dir_form[i]);
+  for (int i = 0; i < 6; ++i) {
+    sep(l);
+    if (r.feedforward_mask & (1u << i)) num(l, r.feedforward(i), 6);
+  }
+  sep(l), num(l, r.ee_omega_z, 6);
+  sep(l), num(l, r.path_length_mm, 3);
+  sep(l), num(l, r.relative_distance_mm, 3);
+  sep(l);
+  if (r.vision_age_us >= 0) num(l, static_cast<double>(r.vision_age_us) * 1e-3, 1);
+  sep(l), num(l, r.vision_generation);
+  sep(l), num(l, r.joint_scale, 4);
+  sep(l), num(l, r.flags);
+  sep(l), num(l, r.drive_state);
+  sep(l), num(l, r.force_status);
+  sep(l);
+  for (int i = 0; i < r.event_count && i < partitions::kMaxSkillEvents; ++i) {
+    if (i) l += ';';
+    num(l, r.event_code[i]);
+    l += ':';
+    num(l, r.event_value[i], 4);
+  }
+  sep(l), num(l, cost);
+  l += '\n';
+  control_ << l;
+}
+
+void Recorder::on_vision(const VisionRecord& rec) {
+  const VisionResult& r = rec.result;
+  ++stats_.vision_records;
+  const std::uint32_t cost = vision_cost_us(vision_costs, r);
+  if (!measured_) {
+    stats_.vision_cost_us.add(cost);
+    if (cost > vision_budget_us_) ++stats_.vision_over_budget;
+  }
+  if (r.mode != partitions::VisionMode::none) ++stats_.vision_results;
+  if (r.status == partitions::VisionStatus::scan_failed) ++stats_.scan_failures;
+  if (r.status == partitions::VisionStatus::no_pose) ++stats_.no_pose;
+  std::string& l = line_;
+  l.clear();
+  time_s(l, r.exposure_us);
+  sep(l), time_s(l, r.completed_us);
+  sep(l), num(l, r.sequence);
+  sep(l), num(l, r.frame_sequence);
+  sep(l), num(l, r.subtask);
+  sep(l), l += partitions::to_string(r.skill);
+  sep(l), l += partitions::to_string(r.mode);
+  sep(l), l += partitions::to_string(r.status);
+  sep(l), num(l, r.contour.n_found);
+  sep(l);
+  if (r.contour.valid) num(l, r.contour.x_p, 3);
+  sep(l);
+  if (r.contour.valid) num(l, r.contour.theta, 5);
+  sep(l);
+  if (r.contour.valid) num(l, r.contour.x_cam, 3);
+  for (int i = 0; i < 6; ++i) {
+    sep(l);
+    if (r.feature_valid[i]) num(l, r.feature[i], 5);
+  }
+  for (int i = 0; i < 6; ++i) {
+    sep(l);
+    if (r.feedforward_valid[i]) num(l, r.feedforward[i], 6);
+  }
+  sep(l), num(l, r.path.valid ? 1 : 0);
+  for (double v : {r.path.x, r.path.y}) {
+    sep(l);
+    if (r.path.valid) num(l, v, 3);
+  }
+  sep(l);
+  if (r.path.valid) num(l, r.path.theta, 5);
+  sep(l);
+  if (r.path.valid) num(l, r.path.s, 3);
+  sep(l);
+  if (r.curvature_valid) num(l, r.curvature, 6);
+  sep(l), num(l, r.matched_index);
+  sep(l), num(l, r.corner_state);
+  sep(l), num(l, r.corner.x(), 3);
+  sep(l), num(l, r.corner.y(), 3);
+  sep(l), num(l, rec.abs_cam(0), 3);
+  sep(l), num(l, rec.abs_cam(1), 3);
+  sep(l), num(l, rec.abs_cam(5), 5);
+  sep(l), num(l, rec.pose_valid ? 1 : 0);
+  sep(l), num(l, cost);
+  l += '\n';
+  vision_ << l;
+  if (r.path.valid) {
+    ++stats_.path_entries;
+    logged_path_.emplace_back(r.path.x, r.path.y);
+    l.clear();
+    num(l, r.path.index);
+    sep(l), num(l, r.path.s, 3);
+    sep(l), num(l, r.path.x, 3);
+    sep(l), num(l, r.path.y, 3);
+    sep(l), num(l, r.path.theta, 5);
+    sep(l), time_s(l, r.exposure_us);
+    l += '\n';
+    path_ << l;
+  }
+}
+
+void Recorder::on_world(const WorldRecord& w) {
+  if (std::binary_search(main_times_.begin(), main_times_.end(), w.t_us)) {
+    ++stats_.truth_samples;
+    if (f_.normal_axis >= 0 && w.normal_force < 0.1 * std::fabs(f_.desired_force_n)) {
+      stats_.truth_contact_lost_s += control_dt_s_;
+    }
+    stats_.truth_max_normal_force = std::max(stats_.truth_max_normal_force, w.normal_force);
+    if (std::isfinite(w.path_error_mm)) {
+      stats_.truth_path_max_err = std::max(stats_.truth_path_max_err, std::fabs(w.path_error_mm));
+      stats_.truth_path_err2 += w.path_error_mm * w.path_error_mm;
+    }
+  }
+  std::string& l = line_;
+  l.clear();
+  time_s(l, w.t_us);
+  for (const Vec3* v : {&w.tool}) {
+    for (int i = 0; i < 3; ++i) sep(l), num(l, (*v)(i), 3);
+  }
+  sep(l), num(l, w.tool_nominal.x(), 3);
+  sep(l), num(l, w.tool_nominal.y(), 3);
+  for (int i = 0; i < 3; ++i) sep(l), num(l, w.cam(i), 3);
+  sep(l), num(l, w.axis_point.x(), 3);
+  sep(l), num(l, w.axis_point.y(), 3);
+  for (int i = 0; i < 3; ++i) sep(l), num(l, w.F_abs(i), 3);
+  sep(l), num(l, w.normal_force, 3);
+  sep(l), num(l, w.tangential_force, 3);
+  sep(l), num(l, w.lateral ? 1 : 0);
+  sep(l), num(l, w.vertical ? 1 : 0);
+  sep(l), num(l, w.path_error_mm, 3);
+  sep(l), num(l, w.contact_s, 2);
+  sep(l), num(l, w.powered ? 1 : 0);
+  l += '\n';
+  world_ << l;
+}
+
+void Recorder::drain() {
+  {
+    rt::SpscRing<ControlRecord, partitions::kControlLogCapacity>::Message m;
+    while (ch_.control_log.pop(m)) on_control(m.value);
+  }
+  {
+    rt::SpscRing<VisionRecord, partitions::kVisionLogCapacity>::Message m;
+    while (ch_.vision_log.pop(m)) on_vision(m.value);
+  }
+  {
+    rt::SpscRing<WorldRecord, kWorldLogCapacity>::Message m;
+    while (world_ring_.pop(m)) on_world(m.value);
+  }
+  {
+    rt::SpscRing<CanLogRecord, kCanLogCapacity>::Message m;
+    while (can_ring_.pop(m)) candump_.write(m.value.frame, m.stamp);
+  }
+}
+
+void Recorder::match_paths() {
+  if (logged_path_.size() < 2 || tool_corrected_.empty()) return;
+  double sum2 = 0.0;
+  std::size_t j = 0;
+  for (const Vec2& p : tool_corrected_) {
+    // Nearest segment, searched around the previous one (both paths advance together).
+    double best = 1e300;
+    std::size_t best_j = j;
+    double best_u = 0.0;
+    const std::size_t lo = j > 50 ? j - 50 : 0;
+    const std::size_t hi = std::min(logged_path_.size() - 1, j + 400);
+    for (std::size_t k = lo; k < hi; ++k) {
+      double u = 0.0;
+      const double d = segment_distance(p, logged_path_[k], logged_path_[k + 1], u);
+      if (d < best) {
+        best = d;
+        best_j = k;
+        best_u = u;
+      }
+    }
+    // Only where the logged path covers the tool: not before its first or after its last entry.
+    const bool inside = !(best_j == 0 && best_u < 0.0) && !(best_j + 2 == logged_path_.size() && best_u > 1.0);
+    if (best < 1e299) j = best_j;
+    if (!inside || best > 50.0) continue;  // 50 mm: a gap in the log, not a match
+    ++stats_.match_samples;
+    stats_.match_max = std::max(stats_.match_max, best);
+    sum2 += best * best;
+  }
+  if (stats_.match_samples > 0) stats_.match_rms = std::sqrt(sum2 / static_cast<double>(stats_.match_samples));
+}
+
+void Recorder::finish() {
+  drain();
+  match_paths();
+  stats_.dropped = ch_.control_log.dropped() + ch_.vision_log.dropped() + world_ring_.dropped() + can_ring_.dropped();
+  control_.flush();
+  vision_.flush();
+  path_.flush();
+  world_.flush();
+  can_.flush();
+}
+
+}  // namespace visforce::emu

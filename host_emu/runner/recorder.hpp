@@ -1,0 +1,134 @@
+#pragma once
+// The low-priority writer (docs/emulator.md, "Outputs"): drains the partitions' telemetry rings
+// (ControlRecord, VisionRecord), the world's truth ring and the CAN tap's ring into
+// control.csv, vision.csv, path.csv, world.csv and can.log, and accumulates what summary.json
+// reports. The partitions only ever push into the rings; a full ring drops and counts, and the
+// drops appear in the summary as log.records_dropped.
+
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "hal/posix/candump.hpp"
+#include "partitions/messages.hpp"
+#include "rt/spsc_ring.hpp"
+#include "runner/cost_model.hpp"
+#include "runner/firmware_setup.hpp"
+#include "runner/scenario.hpp"
+#include "runner/world.hpp"
+
+namespace visforce::emu {
+
+/// The truth at a control tick (world.csv).
+struct WorldRecord {
+  TimeUs t_us = 0;
+  Vec3 tool = Vec3::Zero();          ///< actual tool centre (abs)
+  Vec3 tool_nominal = Vec3::Zero();  ///< undeflected
+  Vec3 cam = Vec3::Zero();           ///< actual camera origin
+  Vec3 axis_point = Vec3::Zero();    ///< optical axis on the work plane
+  Vec3 F_abs = Vec3::Zero();         ///< true contact force on the robot
+  double normal_force = 0.0;         ///< lateral contact: along the contour normal
+  double tangential_force = 0.0;
+  double path_error_mm = 0.0;        ///< actual tool centre off the true offset path
+  double contact_s = 0.0;            ///< arc length of the contact point on the outline
+  bool lateral = false;
+  bool vertical = false;
+  bool powered = false;
+};
+
+inline constexpr std::uint32_t kWorldLogCapacity = 256;
+inline constexpr std::uint32_t kCanLogCapacity = 1024;
+
+struct CanLogRecord {
+  hal::CanFrame frame{};
+};
+
+/// Streaming statistics of a series.
+struct SeriesStats {
+  std::uint64_t n = 0;
+  double sum = 0.0, max = 0.0;
+  void add(double x) {
+    if (n == 0 || x > max) max = x;
+    sum += x;
+    ++n;
+  }
+  double mean() const { return n ? sum / static_cast<double>(n) : 0.0; }
+};
+
+struct RunStats {
+  // control
+  std::uint64_t control_records = 0;
+  SeriesStats control_cost_us;
+  std::uint64_t control_over_budget = 0;
+  // main subtask, measured (the firmware's filtered force in tf)
+  std::uint64_t main_samples = 0;
+  double force_sum = 0.0, force_err2 = 0.0, force_max_abs_err = 0.0, force_min = 0.0, force_max = 0.0;
+  double contact_lost_s = 0.0;
+  double distance_mm = 0.0;
+  double main_start_s = -1.0, main_end_s = -1.0;
+  // vision
+  std::uint64_t vision_records = 0, vision_results = 0, scan_failures = 0, no_pose = 0;
+  SeriesStats vision_cost_us;
+  std::uint64_t vision_over_budget = 0;
+  std::uint64_t path_entries = 0;
+  // truth, main subtask
+  double truth_contact_lost_s = 0.0, truth_max_normal_force = 0.0;
+  double truth_path_max_err = 0.0, truth_path_err2 = 0.0;
+  std::uint64_t truth_samples = 0;
+  // path matching (logged path vs corrected tool path, Fig. 6.10 bottom)
+  std::uint64_t match_samples = 0;
+  double match_max = 0.0, match_rms = 0.0;
+  // drops
+  std::uint64_t dropped = 0;
+  partitions::ControlRecord last_control{};
+};
+
+class Recorder {
+ public:
+  Recorder(const std::string& out_dir, const Scenario& s, const FirmwareSetup& f, partitions::Channels& ch);
+
+  rt::SpscRing<WorldRecord, kWorldLogCapacity>& world_ring() { return world_ring_; }
+  rt::SpscRing<CanLogRecord, kCanLogCapacity>& can_ring() { return can_ring_; }
+
+  /// Writes everything the rings hold now (the writer thread's loop, or between lockstep steps).
+  void drain();
+  /// Last drain, the path match, flush and close.
+  void finish();
+
+  const RunStats& stats() const { return stats_; }
+  /// Budgets above which a charged or measured step counts as a deadline miss.
+  void set_budgets(double control_period_us, double vision_period_us) {
+    control_budget_us_ = control_period_us;
+    vision_budget_us_ = vision_period_us;
+  }
+  /// Real time: the measured step times replace the charged ones in the statistics.
+  void set_measured_timing(bool measured) { measured_ = measured; }
+
+  ControlCostTable control_costs{};
+  VisionCostTable vision_costs{};
+
+ private:
+  void on_control(const partitions::ControlRecord& r);
+  void on_vision(const partitions::VisionRecord& r);
+  void on_world(const WorldRecord& r);
+  void match_paths();
+
+  const Scenario& s_;
+  const FirmwareSetup& f_;
+  partitions::Channels& ch_;
+  rt::SpscRing<WorldRecord, kWorldLogCapacity> world_ring_;
+  rt::SpscRing<CanLogRecord, kCanLogCapacity> can_ring_;
+  std::ofstream control_, vision_, path_, world_, can_;
+  hal::posix::CandumpWriter candump_;
+  RunStats stats_{};
+  double control_budget_us_ = 10000.0, vision_budget_us_ = 40000.0;
+  bool measured_ = false;
+  double control_dt_s_ = 0.01;
+  std::vector<TimeUs> main_times_;                 // control ticks in the main subtask
+  std::vector<Vec2> tool_corrected_;               // (6.15)/(6.16) estimates in the main subtask
+  std::vector<Vec2> logged_path_;
+  std::string line_;
+};
+
+}  // namespace visforce::emu

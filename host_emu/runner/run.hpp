@@ -1,0 +1,54 @@
+#pragma once
+// One emulator run (docs/emulator.md, "The runner"): the scenario's world, the emulated HAL,
+// the unchanged partitions, the writer, and one of two schedulers:
+//
+//   lockstep  simulated time, one thread, deterministic for a seed, as fast as the host allows.
+//             Events in time order; at equal times: physics → devices → CAN → camera (field
+//             pose, frame complete, render) → vision step → control step → writer. A frame
+//             exposed at t_e is complete at t_e + grab and its vision step runs (and publishes)
+//             at t_e + delay, by default 2·T_vs (Fig. 3.13). A control step's drive references
+//             reach the servos after the step's charged execution time (cost_model.hpp).
+//   realtime  the partitions on periodic POSIX threads at their rates (SCHED_FIFO when
+//             permitted), the world on a 1 kHz thread, the writer on its own; deadline misses
+//             counted.
+//
+// Outputs in the run directory: summary.json, control.csv, vision.csv, path.csv, world.csv,
+// can.log, host_timing.json and (with plots) paths.png, forces.png, velocity.png,
+// curvature.png.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "runner/scenario.hpp"
+
+namespace visforce::emu {
+
+struct RunOptions {
+  std::string out_dir;
+  bool realtime = false;
+  std::optional<std::uint64_t> seed;  ///< overrides scenario.seed
+  bool plots = true;
+  bool progress = true;               ///< a progress line on stderr for runs longer than ~2 s wall
+  std::string plot_script;            ///< tools/scripts/plot_run.py (empty: the built-in path)
+  std::uint32_t control_extra_us = 0; ///< lockstep: extra execution time charged per control step
+  std::uint32_t vision_extra_us = 0;  ///< lockstep: extra execution time charged per vision step
+};
+
+struct RunOutcome {
+  std::string outcome;  ///< completed | safe_stop | error
+  std::string reason;
+  nlohmann::ordered_json summary;
+};
+
+/// Runs the scenario and writes the outputs. Throws ScenarioError for a scenario that cannot
+/// start (bad program, unreachable start pose, unwritable directory).
+RunOutcome run_scenario(const Scenario& s, const RunOptions& options);
+
+/// summary.json without the two keys that depend on the host (wall_time_s, realtime_factor),
+/// serialised: what the determinism test compares byte for byte.
+std::string deterministic_summary(const nlohmann::ordered_json& summary);
+
+}  // namespace visforce::emu

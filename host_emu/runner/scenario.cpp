@@ -1,0 +1,495 @@
+#include "runner/scenario.hpp"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+namespace visforce::emu {
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+std::vector<std::string> split_key(const std::string& key) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : key) {
+    if (c == '.') {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  parts.push_back(cur);
+  return parts;
+}
+
+// Reads typed values by dotted key and remembers which keys were read, so that whatever is
+// left over can be reported as unknown.
+class Reader {
+ public:
+  Reader(const toml::table& root, std::string origin) : root_(root), origin_(std::move(origin)) {}
+
+  const toml::node* find(const std::string& key) const {
+    const toml::node* n = &root_;
+    for (const std::string& part : split_key(key)) {
+      const toml::table* t = n->as_table();
+      if (t == nullptr) return nullptr;
+      n = t->get(part);
+      if (n == nullptr) return nullptr;
+    }
+    return n;
+  }
+  bool has(const std::string& key) const { return find(key) != nullptr; }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw ScenarioError(origin_ + ": " + key + ": " + what);
+  }
+
+  void number(const std::string& key, double& out) {
+    const toml::node* n = use(key);
+    if (n == nullptr) return;
+    if (auto v = n->value<double>()) {
+      out = *v;
+    } else {
+      fail(key, "expected a number");
+    }
+  }
+  void integer(const std::string& key, int& out) {
+    const toml::node* n = use(key);
+    if (n == nullptr) return;
+    if (auto v = n->value<std::int64_t>()) {
+      out = static_cast<int>(*v);
+    } else {
+      fail(key, "expected an integer");
+    }
+  }
+  void boolean(const std::string& key, bool& out) {
+    const toml::node* n = use(key);
+    if (n == nullptr) return;
+    if (auto v = n->value<bool>()) {
+      out = *v;
+    } else {
+      fail(key, "expected true or false");
+    }
+  }
+  void string(const std::string& key, std::string& out) {
+    const toml::node* n = use(key);
+    if (n == nullptr) return;
+    if (auto v = n->value<std::string>()) {
+      out = *v;
+    } else {
+      fail(key, "expected a string");
+    }
+  }
+  std::vector<double> numbers(const std::string& key, std::size_t count) {
+    const toml::node* n = use(key);
+    std::vector<double> out;
+    if (n == nullptr) return out;
+    const toml::array* a = n->as_array();
+    if (a == nullptr) fail(key, "expected an array of " + std::to_string(count) + " numbers");
+    for (const toml::node& e : *a) {
+      auto v = e.value<double>();
+      if (!v) fail(key, "expected numbers");
+      out.push_back(*v);
+    }
+    if (count != 0 && out.size() != count) {
+      fail(key, "expected " + std::to_string(count) + " numbers, found " + std::to_string(out.size()));
+    }
+    return out;
+  }
+  void vec3(const std::string& key, Vec3& out) {
+    const auto v = numbers(key, 3);
+    if (!v.empty()) out = Vec3(v[0], v[1], v[2]);
+  }
+  void vec2(const std::string& key, Vec2& out) {
+    const auto v = numbers(key, 2);
+    if (!v.empty()) out = Vec2(v[0], v[1]);
+  }
+  /// One number for all six joints or a list of six.
+  void joints(const std::string& key, JointVec& out) {
+    const toml::node* n = find(key);
+    if (n == nullptr) return;
+    if (n->is_array()) {
+      const auto v = numbers(key, 6);
+      for (int i = 0; i < 6; ++i) out(i) = v[static_cast<std::size_t>(i)];
+    } else {
+      double x = 0.0;
+      number(key, x);
+      out = JointVec::Constant(x);
+    }
+  }
+  /// Marks a whole table as read (its contents are interpreted elsewhere).
+  const toml::table* table(const std::string& key) {
+    const toml::node* n = use(key);
+    if (n == nullptr) return nullptr;
+    const toml::table* t = n->as_table();
+    if (t == nullptr) fail(key, "expected a table");
+    mark_all(key, *t);
+    return t;
+  }
+
+  void check_all_read() const {
+    std::vector<std::string> unknown;
+    collect(root_, "", unknown);
+    if (unknown.empty()) return;
+    std::string msg = origin_ + ": unknown key";
+    msg += unknown.size() > 1 ? "s " : " ";
+    for (std::size_t i = 0; i < unknown.size(); ++i) msg += (i ? ", '" : "'") + unknown[i] + "'";
+    throw ScenarioError(msg);
+  }
+
+ private:
+  const toml::node* use(const std::string& key) {
+    const toml::node* n = find(key);
+    if (n != nullptr) used_.insert(key);
+    return n;
+  }
+  void mark_all(const std::string& prefix, const toml::table& t) {
+    for (auto&& [k, v] : t) {
+      const std::string key = prefix + "." + std::string(k.str());
+      used_.insert(key);
+      if (const toml::table* sub = v.as_table()) mark_all(key, *sub);
+    }
+  }
+  void collect(const toml::table& t, const std::string& prefix, std::vector<std::string>& out) const {
+    for (auto&& [k, v] : t) {
+      const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      if (const toml::table* sub = v.as_table()) {
+        collect(*sub, key, out);
+      } else if (!used_.count(key)) {
+        out.push_back(key);
+      }
+    }
+  }
+
+  const toml::table& root_;
+  std::string origin_;
+  std::set<std::string> used_;
+};
+
+robot::JointSigns joint_signs_from(const std::string& name, const Reader& r, const std::string& key) {
+  if (name == "dh") return robot::kDhSigns;
+  if (name == "comrade") return robot::kComradeSigns;
+  if (name == "orocos") return robot::kOrocosSigns;
+  r.fail(key, "expected dh, comrade or orocos, found '" + name + "'");
+}
+
+hal::kuka361::JointSigns hardware_signs_from(const std::string& name, const Reader& r, const std::string& key) {
+  if (name == "orocos") return hal::kuka361::kOrocosHardwareSigns;
+  if (name == "identity") return hal::kuka361::kHardwareSigns;
+  r.fail(key, "expected orocos or identity, found '" + name + "'");
+}
+
+std::string joint_signs_name(const robot::JointSigns& s) {
+  if (s == robot::kComradeSigns) return "comrade";
+  if (s == robot::kOrocosSigns) return "orocos";
+  return "dh";
+}
+
+void read_robot(Reader& r, const std::string& p, RobotSpec& out, bool servo) {
+  std::string signs = joint_signs_name(out.joint_signs);
+  r.string(p + ".joint_signs", signs);
+  out.joint_signs = joint_signs_from(signs, r, p + ".joint_signs");
+  std::string hw = out.hardware_signs == hal::kuka361::kHardwareSigns ? "identity" : "orocos";
+  r.string(p + ".hardware_signs", hw);
+  out.hardware_signs = hardware_signs_from(hw, r, p + ".hardware_signs");
+  if (!servo) return;
+  const std::string s = p + ".servo";
+  r.number(s + ".step_s", out.servo.step_s);
+  r.number(s + ".time_constant_s", out.servo.time_constant_s);
+  r.number(s + ".delay_s", out.servo.delay_s);
+  r.joints(s + ".velocity_limit_rad_s", out.servo.velocity_limit);
+  r.joints(s + ".acceleration_limit_rad_s2", out.servo.acceleration_limit);
+  r.joints(s + ".backlash_rad", out.servo.backlash);
+}
+
+void read_tool(Reader& r, const std::string& p, ToolSpec& out) {
+  r.number(p + ".length_mm", out.length_mm);
+  r.vec3(p + ".offset_mm", out.offset_mm);
+  r.number(p + ".radius_mm", out.contact.radius);
+  r.number(p + ".compliance_mm_per_n", out.contact.compliance);
+  if (r.has(p + ".stiffness_n_per_mm")) {
+    double k = 0.0;
+    r.number(p + ".stiffness_n_per_mm", k);
+    if (!(k > 0.0)) r.fail(p + ".stiffness_n_per_mm", "must be > 0");
+    out.contact.compliance = 1.0 / k;
+  }
+  r.number(p + ".friction", out.contact.friction);
+  r.number(p + ".axial_stiffness_n_per_mm", out.contact.axial_stiffness);
+  r.number(p + ".face_radius_mm", out.contact.face_radius);
+  r.number(p + ".mass_kg", out.mass_kg);
+  r.vec3(p + ".com_mm", out.com_mm);
+}
+
+void read_sensor(Reader& r, const std::string& p, SensorSpec& out, bool noise) {
+  r.vec3(p + ".position_mm", out.position_mm);
+  r.vec3(p + ".rpy_deg", out.rpy_deg);
+  if (noise) {
+    r.string(p + ".noise", out.noise);
+    if (out.noise != "book" && out.noise != "digital" && out.noise != "none") {
+      r.fail(p + ".noise", "expected book, digital or none, found '" + out.noise + "'");
+    }
+  }
+}
+
+void read_camera(Reader& r, const std::string& p, CameraSpec& out, bool calibration) {
+  r.string(p + ".model", out.model);
+  if (out.model != "xc77" && out.model != "xc55bb") r.fail(p + ".model", "expected xc77 or xc55bb");
+  r.string(p + ".mounting", out.mounting);
+  if (out.mounting != "none" && out.mounting != "over_tool" && out.mounting != "e3" && out.mounting != "e4") {
+    r.fail(p + ".mounting", "expected none, over_tool, e3 or e4, found '" + out.mounting + "'");
+  }
+  r.number(p + ".height_mm", out.height_mm);
+  r.number(p + ".offset_mm", out.offset_mm);
+  r.number(p + ".azimuth_deg", out.azimuth_deg);
+  r.number(p + ".yaw_deg", out.yaw_deg);
+  r.number(p + ".roll_deg", out.roll_deg);
+  r.number(p + ".stiffness_n_per_mm", out.stiffness_n_mm);
+  r.number(p + ".f_mm", out.f_mm);
+  r.number(p + ".cx", out.cx);
+  r.number(p + ".cy", out.cy);
+  if (calibration) {
+    r.number(p + ".contour_depth_mm", out.contour_depth_mm);
+    return;
+  }
+  const auto win = r.numbers(p + ".window", 2);
+  if (!win.empty()) {
+    out.window_w = static_cast<int>(win[0]);
+    out.window_h = static_cast<int>(win[1]);
+  }
+  r.number(p + ".noise_sigma", out.noise_sigma);
+  r.boolean(p + ".interlace", out.interlace);
+  r.boolean(p + ".draw_tool", out.draw_tool);
+  r.boolean(p + ".draw_walls", out.draw_walls);
+  r.number(p + ".rate_hz", out.rate_hz);
+}
+
+// Inserts `value` at the dotted `key` of `root`, creating tables on the way.
+void set_value(toml::table& root, const std::string& key, const std::string& value, const std::string& origin) {
+  const std::vector<std::string> parts = split_key(key);
+  toml::table* t = &root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* n = t->get(parts[i]);
+    if (n == nullptr) {
+      t->insert_or_assign(parts[i], toml::table{});
+      n = t->get(parts[i]);
+    }
+    t = n->as_table();
+    if (t == nullptr) throw ScenarioError(origin + ": --set " + key + ": '" + parts[i] + "' is not a table");
+  }
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed.insert_or_assign("v", value);  // a bare word: a string
+  }
+  t->insert_or_assign(parts.back(), *parsed.get("v"));
+}
+
+bool is_task_override(const std::string& key) {
+  const std::vector<std::string> parts = split_key(key);
+  if (parts.size() < 2 || parts[0] != "task") return false;
+  return axis_index_from_name(parts[1]) >= 0 || parts[1] == "until" || parts[1] == "timeout_s";
+}
+
+}  // namespace
+
+int axis_index_from_name(const std::string& n) {
+  static const char* names[6][4] = {{"x", "x", "x", "x"},
+                                    {"y", "y", "y", "y"},
+                                    {"z", "z", "z", "z"},
+                                    {"thx", "θx", "theta_x", "rx"},
+                                    {"thy", "θy", "theta_y", "ry"},
+                                    {"thz", "θz", "theta_z", "rz"}};
+  for (int i = 0; i < 6; ++i) {
+    for (const char* s : names[i]) {
+      if (n == s) return i;
+    }
+  }
+  return -1;
+}
+
+Pose ToolSpec::T_ee_tcp() const {
+  // The tool points along the flange axis; its frame's z axis points back to the flange.
+  return make_pose(rot_x(3.14159265358979323846), Vec3(0.0, 0.0, length_mm)) * make_pose(Mat3::Identity(), offset_mm);
+}
+
+Pose SensorSpec::T_ee_fs() const { return make_pose(rotation_from_angles(rpy_deg * kDeg), position_mm); }
+
+CameraIntrinsics CameraSpec::intrinsics() const {
+  CameraIntrinsics c = model == "xc55bb" ? sony_xc55bb() : sony_xc77();
+  if (mounting == "e3") {
+    const HandEye h = ahead_mounting_e3();
+    c.f_mm = h.intrinsics.f_mm;
+    c.cx = h.intrinsics.cx;
+    c.cy = h.intrinsics.cy;
+  } else if (mounting == "e4") {
+    const HandEye h = lateral_mounting_e4();
+    c.f_mm = h.intrinsics.f_mm;
+    c.cx = h.intrinsics.cx;
+    c.cy = h.intrinsics.cy;
+  }
+  if (std::isfinite(f_mm)) c.f_mm = f_mm;
+  if (std::isfinite(cx)) c.cx = cx;
+  if (std::isfinite(cy)) c.cy = cy;
+  if (std::isfinite(rate_hz)) c.frame_rate_hz = rate_hz;
+  return c;
+}
+
+Pose CameraSpec::T_tool_cam() const {
+  Pose T = Pose::Identity();
+  if (mounting == "over_tool") {
+    T = camera_over_tool(height_mm, offset_mm, azimuth_deg * kDeg) * make_pose(rot_z(yaw_deg * kDeg), Vec3::Zero());
+  } else if (mounting == "e3") {
+    T = ahead_mounting_e3().T_ee_cam;  // the book's end effector frame taken at the tool centre, z up
+  } else if (mounting == "e4") {
+    T = lateral_mounting_e4().T_ee_cam;
+  }
+  return T * make_pose(rot_z(roll_deg * kDeg), Vec3::Zero());
+}
+
+Pose WorkpieceSpec::T_abs_wp() const { return make_pose(rot_z(yaw_deg * kDeg), position_mm); }
+
+Scenario parse_scenario(const std::string& text, const std::string& origin, const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << origin << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+    throw ScenarioError(msg.str());
+  }
+  Scenario s;
+  s.file = origin;
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) throw ScenarioError("--set " + o + ": expected key=value");
+    const std::string key = o.substr(0, eq);
+    const std::string value = o.substr(eq + 1);
+    if (is_task_override(key)) {
+      s.task_overrides.emplace_back(key, value);
+    } else {
+      set_value(root, key, value, origin);
+    }
+  }
+
+  Reader r(root, origin);
+  r.string("scenario.name", s.name);
+  r.string("scenario.description", s.description);
+  r.string("scenario.book", s.book);
+  r.number("scenario.duration_s", s.runner.duration_s);
+  int seed = static_cast<int>(s.runner.seed);
+  r.integer("scenario.seed", seed);
+  s.runner.seed = static_cast<std::uint64_t>(seed);
+  if (s.name.empty()) r.fail("scenario.name", "missing");
+
+  r.number("runner.physics_rate_hz", s.runner.physics_rate_hz);
+  r.number("runner.vision_delay_ms", s.runner.vision_delay_ms);
+  r.number("runner.grab_ms", s.runner.grab_ms);
+  r.number("runner.can_bitrate", s.runner.can_bitrate);
+  r.number("runner.tail_s", s.runner.tail_s);
+  if (!(s.runner.physics_rate_hz >= 1000.0)) r.fail("runner.physics_rate_hz", "must be at least 1000 Hz");
+
+  read_robot(r, "plant.robot", s.robot, true);
+  read_tool(r, "plant.tool", s.tool);
+  read_sensor(r, "plant.sensor", s.sensor, true);
+  read_camera(r, "plant.camera", s.camera, false);
+
+  WorkpieceSpec& w = s.workpiece;
+  r.string("plant.workpiece.type", w.type);
+  r.vec3("plant.workpiece.position_mm", w.position_mm);
+  r.number("plant.workpiece.yaw_deg", w.yaw_deg);
+  r.number("plant.workpiece.turn_deg", w.turn_deg);
+  r.number("plant.workpiece.leg_mm", w.leg_mm);
+  r.number("plant.workpiece.height_mm", w.height_mm);
+  r.boolean("plant.workpiece.table", w.table);
+  r.number("plant.workpiece.door_radius_mm", w.door_radius_mm);
+  r.number("plant.workpiece.door_stiffness_n_per_mm", w.door_stiffness_n_mm);
+  static const char* types[] = {"sine_e1", "constant_curvature_e2", "corner", "rectangle_marker", "circle_marker",
+                                "ellipse_marker", "door", "none"};
+  bool known = false;
+  for (const char* t : types) known = known || w.type == t;
+  if (!known) r.fail("plant.workpiece.type", "unknown workpiece '" + w.type + "'");
+
+  StartSpec& st = s.start;
+  r.string("plant.start.mode", st.mode);
+  if (st.mode != "contour" && st.mode != "pose") r.fail("plant.start.mode", "expected contour or pose");
+  r.vec2("plant.start.point_wp", st.point_wp);
+  r.number("plant.start.standoff_mm", st.standoff_mm);
+  r.number("plant.start.tool_height_mm", st.tool_height_mm);
+  r.boolean("plant.start.reverse", st.reverse);
+  r.vec3("plant.start.tool_position_mm", st.tool_position_mm);
+  r.vec3("plant.start.tool_rpy_deg", st.tool_rpy_deg);
+  if (r.has("plant.start.q_seed")) {
+    st.has_seed = true;
+    r.joints("plant.start.q_seed", st.q_seed);
+  }
+
+  // The calibration starts as the truth; its tables change what the firmware is told.
+  s.calib.robot = s.robot;
+  s.calib.tool = s.tool;
+  s.calib.sensor = s.sensor;
+  s.calib.camera = s.camera;
+  read_robot(r, "calibration.robot", s.calib.robot, false);
+  read_tool(r, "calibration.tool", s.calib.tool);
+  read_sensor(r, "calibration.sensor", s.calib.sensor, false);
+  read_camera(r, "calibration.camera", s.calib.camera, true);
+
+  FirmwareSpec& f = s.firmware;
+  r.number("firmware.control_rate_hz", f.control_rate_hz);
+  r.number("firmware.force_filter_hz", f.force_filter_hz);
+  r.integer("firmware.tare_samples", f.tare_samples);
+  r.number("firmware.force_limit_n", f.force_limit_n);
+  r.number("firmware.moment_limit_nmm", f.moment_limit_nmm);
+  r.integer("firmware.max_missing_samples", f.max_missing_samples);
+  r.number("firmware.max_feature_age_ms", f.max_feature_age_ms);
+  r.number("firmware.startup_timeout_s", f.startup_timeout_s);
+  r.number("firmware.vision.rate_hz", f.vision_rate_hz);
+  r.integer("firmware.vision.n_lines", f.n_lines);
+  r.integer("firmware.vision.line_spacing", f.line_spacing);
+  r.integer("firmware.vision.search_half_width", f.search_half_width);
+  r.integer("firmware.vision.min_points", f.min_points);
+  r.number("firmware.vision.max_residual", f.max_residual);
+  r.number("firmware.vision.b_isef", f.b_isef);
+  r.number("firmware.vision.min_contrast", f.min_contrast);
+  r.string("firmware.vision.polarity", f.polarity);
+  r.string("firmware.vision.object_side", f.object_side);
+  r.boolean("firmware.vision.always_scan_contour", f.always_scan_contour);
+  r.boolean("firmware.vision.tls", f.tls);
+  if (f.polarity != "dark_to_bright" && f.polarity != "bright_to_dark" && f.polarity != "either") {
+    r.fail("firmware.vision.polarity", "expected dark_to_bright, bright_to_dark or either");
+  }
+  if (f.object_side != "left" && f.object_side != "right") r.fail("firmware.vision.object_side", "expected left or right");
+
+  r.string("task.program", s.task.program);
+  r.string("task.main", s.task.main);
+  auto frame_ok = [](const std::string& v) { return v == "tool" || v == "tool_down" || v == "camera"; };
+  r.string("task.frame", s.task.frame);
+  if (!frame_ok(s.task.frame)) r.fail("task.frame", "expected tool, tool_down or camera");
+  if (const toml::table* frames = r.table("task.frames")) {
+    for (auto&& [k, v] : *frames) {
+      auto origin_name = v.value<std::string>();
+      if (!origin_name || !frame_ok(*origin_name)) {
+        r.fail("task.frames." + std::string(k.str()), "expected tool, tool_down or camera");
+      }
+      s.task.frames.emplace_back(std::string(k.str()), *origin_name);
+    }
+  }
+  if (s.task.program.empty()) r.fail("task.program", "missing");
+  r.check_all_read();
+  return s;
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path + ": cannot read the scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scenario(text.str(), path, overrides);
+}
+
+}  // namespace visforce::emu

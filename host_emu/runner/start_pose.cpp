@@ -1,0 +1,123 @@
+#include "runner/start_pose.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include <Eigen/SVD>
+
+#include "kuka361/scaling.hpp"
+
+namespace visforce::emu {
+
+namespace {
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+Vec3 rotation_error(const Mat3& R_target, const Mat3& R) {
+  const Eigen::AngleAxisd aa(R_target * R.transpose());
+  return aa.axis() * aa.angle();
+}
+
+bool inside_ranges(const JointVec& q, double margin) {
+  for (std::size_t i = 0; i < hal::kuka361::kAxes; ++i) {
+    const auto& p = hal::kuka361::kAxesParameters[i];
+    const double v = q(static_cast<int>(i));
+    if (v < p.q_min_rad + margin || v > p.q_max_rad - margin) return false;
+  }
+  return true;
+}
+
+double manipulability(const robot::Kuka361& robot, const JointVec& q) {
+  Mat6 J = robot.jacobian_abs(q);
+  J.topRows<3>() /= 500.0;
+  return std::fabs(J.determinant());
+}
+}  // namespace
+
+IkResult solve_ik(const robot::Kuka361& robot, const Pose& T, const JointVec& seed, int max_iterations) {
+  IkResult r;
+  r.q = seed;
+  for (int it = 0; it < max_iterations; ++it) {
+    const Pose P = robot.fk(r.q);
+    Vec6 e;
+    e.head<3>() = T.translation() - P.translation();
+    e.tail<3>() = rotation_error(T.linear(), P.linear());
+    r.position_error_mm = e.head<3>().norm();
+    r.rotation_error_rad = e.tail<3>().norm();
+    r.iterations = it;
+    if (r.position_error_mm < 1e-6 && r.rotation_error_rad < 1e-9) {
+      r.ok = true;
+      return r;
+    }
+    // Weighted damped least squares: 1 rad ~ 500 mm.
+    Mat6 J = robot.jacobian_abs(r.q);
+    Vec6 ew = e;
+    J.topRows<3>() /= 500.0;
+    ew.head<3>() /= 500.0;
+    const double lambda2 = 1e-4;
+    const Mat6 A = J * J.transpose() + lambda2 * Mat6::Identity();
+    JointVec dq = J.transpose() * A.ldlt().solve(ew);
+    const double n = dq.norm();
+    if (n > 0.3) dq *= 0.3 / n;
+    r.q += dq;
+  }
+  const Pose P = robot.fk(r.q);
+  r.position_error_mm = (T.translation() - P.translation()).norm();
+  r.rotation_error_rad = rotation_error(T.linear(), P.linear()).norm();
+  r.ok = r.position_error_mm < 1e-3 && r.rotation_error_rad < 1e-6;
+  return r;
+}
+
+IkResult solve_ik_robust(const robot::Kuka361& robot, const Pose& T, const std::optional<JointVec>& seed) {
+  std::vector<JointVec> seeds;
+  if (seed) seeds.push_back(*seed);
+  const double q1 = std::atan2(T.translation().y(), T.translation().x());
+  for (double q2 : {0.3, 0.7, 1.0}) {
+    for (double q3 : {0.4, 0.9, 1.4}) {
+      for (double q4 : {0.0, 1.6, -1.6, 3.0}) {
+        for (double q5 : {1.2, -1.2, 2.0, -2.0}) {
+          JointVec q;
+          q << q1, q2, q3, q4, q5, 0.0;
+          seeds.push_back(q);
+        }
+      }
+    }
+  }
+  IkResult best;
+  double best_m = -1.0;
+  for (const JointVec& s : seeds) {
+    IkResult r = solve_ik(robot, T, s);
+    if (!r.ok) continue;
+    // Joint 6 may wrap: take the representative nearest to 0.
+    r.q(5) = std::remainder(r.q(5), 2.0 * 3.14159265358979323846);
+    r.q(3) = std::remainder(r.q(3), 2.0 * 3.14159265358979323846);
+    if (!inside_ranges(r.q, 0.1)) continue;
+    const double m = manipulability(robot, r.q);
+    if (seed && &s == &seeds.front()) return r;  // the scenario's own seed wins when it works
+    if (m > best_m) {
+      best_m = m;
+      best = r;
+    }
+  }
+  return best;
+}
+
+Pose start_tool_pose(const Scenario& s, const Workpiece* wp) {
+  const StartSpec& st = s.start;
+  if (st.mode == "pose") return make_pose(rotation_from_angles(st.tool_rpy_deg * kDeg), st.tool_position_mm);
+  if (wp == nullptr) throw ScenarioError(s.file + ": plant.start.mode = \"contour\" needs a workpiece with an outline");
+  const ContourPoint cp = wp->outline.closest(st.point_wp);
+  const Vec2 n = cp.normal;  // outward (towards the tool's side)
+  const Vec2 c = cp.point + (s.tool.contact.radius + st.standoff_mm) * n;
+  Vec3 x(cp.tangent.x(), cp.tangent.y(), 0.0);
+  if (st.reverse) x = -x;
+  const Vec3 z = Vec3::UnitZ();
+  const Vec3 y = z.cross(x);
+  Mat3 R;
+  R.col(0) = x;
+  R.col(1) = y;
+  R.col(2) = z;
+  const Pose T_wp_tool = make_pose(R, Vec3(c.x(), c.y(), st.tool_height_mm));
+  return s.workpiece.T_abs_wp() * T_wp_tool;
+}
+
+}  // namespace visforce::emu

@@ -1,0 +1,37 @@
+#pragma once
+// Where a run starts: the tool pose the scenario asks for (next to a contour, or an explicit
+// pose) and the joint values that put the TRUE robot there (a numerical inverse kinematics on
+// the firmware model's Jacobian; the book's robot was simply jogged there).
+
+#include <optional>
+#include <string>
+
+#include "core/frames.hpp"
+#include "plant/workpieces.hpp"
+#include "robot/kuka361.hpp"
+#include "runner/scenario.hpp"
+
+namespace visforce::emu {
+
+struct IkResult {
+  bool ok = false;
+  JointVec q = JointVec::Zero();
+  double position_error_mm = 0.0;
+  double rotation_error_rad = 0.0;
+  int iterations = 0;
+};
+
+/// Damped Newton iterations from `seed` on the pose error of T_abs_ee.
+IkResult solve_ik(const robot::Kuka361& robot, const Pose& T_abs_ee, const JointVec& seed, int max_iterations = 200);
+
+/// The best solution over a set of seeds (or the given one): converged, inside the drives'
+/// joint ranges with a margin, the largest manipulability.
+IkResult solve_ik_robust(const robot::Kuka361& robot, const Pose& T_abs_ee, const std::optional<JointVec>& seed);
+
+/// The tool frame (plant convention: z up, back towards the flange) in abs at the start.
+/// Contour mode: the tool centre `standoff` beyond touching the outline at the point nearest
+/// to start.point_wp, tool_height above the table, x along the contour (increasing arc length,
+/// the object on the left). Throws ScenarioError when the scenario has no outline for it.
+Pose start_tool_pose(const Scenario& s, const Workpiece* wp);
+
+}  // namespace visforce::emu
