@@ -53,6 +53,10 @@ const char* type_label(std::uint8_t type, std::uint8_t form) {
 
 const char* kAxes[6] = {"x", "y", "z", "thx", "thy", "thz"};
 
+// Logged entries further apart than this (mm) are not joined for the path match: the camera
+// lost the contour in between (consecutive images lie v·T_vs ≈ 1-3 mm apart).
+constexpr double kMaxMatchSegmentMm = 10.0;
+
 // Distance from p to segment ab, and whether the foot lies strictly inside it.
 double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b, double& u) {
   const Vec2 d = b - a;
@@ -86,7 +90,8 @@ Recorder::Recorder(const std::string& dir, const Scenario& s, const FirmwareSetu
   for (const char* c : {"vx", "vy", "vz", "wx", "wy", "wz"}) h += std::string(",") + c + "_cmd";
   for (const char* a : kAxes) h += std::string(",type_") + a;
   for (const char* a : kAxes) h += std::string(",ff_") + a;
-  h += ",ee_omega_z,path_mm,rel_mm,vision_age_ms,vision_gen,joint_scale,flags,drive_state,force_status,events,cost_us\n";
+  h += ",ee_omega_z,path_mm,rel_mm,vision_age_ms,vision_gen,joint_scale,flags,drive_state,force_status,events,cost_us,"
+       "tool_cx_mm,tool_cy_mm\n";
   control_ << h;
   h = "t_exp_s,t_done_s,seq,frame,subtask,skill,mode,status,n_found,x_p,theta,x_cam_mm";
   for (const char* a : kAxes) h += std::string(",f_") + a;
@@ -108,6 +113,10 @@ void Recorder::on_control(const ControlRecord& r) {
     if (cost > control_budget_us_) ++stats_.control_over_budget;
   }
   const bool main = r.phase == partitions::ControlPhase::running && r.subtask == f_.main_subtask;
+  // The corrected tool pose (6.15), (6.16) in its vector form: the tool centre deflects along
+  // the contact force on the robot by the tool compliance.
+  const Pose T_abs_tf = pose_from_xyz_angles(r.abs_tf);
+  const Vec3 corrected = T_abs_tf.translation() + T_abs_tf.linear() * r.W_tf.head<3>() * f_.config.tool.compliance_mm_n;
   if (main) {
     const double t = static_cast<double>(r.t_us) * 1e-6;
     if (stats_.main_start_s < 0.0) stats_.main_start_s = t;
@@ -127,11 +136,7 @@ void Recorder::on_control(const ControlRecord& r) {
       const double sense = f_.desired_force_n >= 0.0 ? 1.0 : -1.0;
       if (F * sense < 0.1 * std::fabs(f_.desired_force_n)) stats_.contact_lost_s += control_dt_s_;
     }
-    // The corrected tool pose (6.15), (6.16) in its vector form: the tool centre deflects along
-    // the contact force on the robot by the tool compliance.
-    const Pose T = pose_from_xyz_angles(r.abs_tf);
-    const Vec3 p = T.translation() + T.linear() * r.W_tf.head<3>() * f_.config.tool.compliance_mm_n;
-    tool_corrected_.emplace_back(p.x(), p.y());
+    tool_corrected_.emplace_back(corrected.x(), corrected.y());
   }
 
   std::string& l = line_;
@@ -175,6 +180,8 @@ void Recorder::on_control(const ControlRecord& r) {
     num(l, r.event_value[i], 4);
   }
   sep(l), num(l, cost);
+  sep(l), num(l, corrected.x(), 3);
+  sep(l), num(l, corrected.y(), 3);
   l += '\n';
   control_ << l;
 }
@@ -318,6 +325,8 @@ void Recorder::match_paths() {
     const std::size_t lo = j > 50 ? j - 50 : 0;
     const std::size_t hi = std::min(logged_path_.size() - 1, j + 400);
     for (std::size_t k = lo; k < hi; ++k) {
+      // A segment much longer than the spacing of consecutive images is a gap in the log.
+      if ((logged_path_[k + 1] - logged_path_[k]).norm() > kMaxMatchSegmentMm) continue;
       double u = 0.0;
       const double d = segment_distance(p, logged_path_[k], logged_path_[k + 1], u);
       if (d < best) {
@@ -329,7 +338,7 @@ void Recorder::match_paths() {
     // Only where the logged path covers the tool: not before its first or after its last entry.
     const bool inside = !(best_j == 0 && best_u < 0.0) && !(best_j + 2 == logged_path_.size() && best_u > 1.0);
     if (best < 1e299) j = best_j;
-    if (!inside || best > 50.0) continue;  // 50 mm: a gap in the log, not a match
+    if (!inside || best > 1e299) continue;
     ++stats_.match_samples;
     stats_.match_max = std::max(stats_.match_max, best);
     sum2 += best * best;

@@ -247,6 +247,7 @@ void read_camera(Reader& r, const std::string& p, CameraSpec& out, bool calibrat
   r.number(p + ".offset_mm", out.offset_mm);
   r.number(p + ".azimuth_deg", out.azimuth_deg);
   r.number(p + ".yaw_deg", out.yaw_deg);
+  r.number(p + ".pitch_deg", out.pitch_deg);
   r.number(p + ".roll_deg", out.roll_deg);
   r.number(p + ".stiffness_n_per_mm", out.stiffness_n_mm);
   r.number(p + ".f_mm", out.f_mm);
@@ -343,11 +344,14 @@ CameraIntrinsics CameraSpec::intrinsics() const {
 Pose CameraSpec::T_tool_cam() const {
   Pose T = Pose::Identity();
   if (mounting == "over_tool") {
-    T = camera_over_tool(height_mm, offset_mm, azimuth_deg * kDeg) * make_pose(rot_z(yaw_deg * kDeg), Vec3::Zero());
+    T = camera_over_tool(height_mm, offset_mm, azimuth_deg * kDeg) * make_pose(rot_z(yaw_deg * kDeg), Vec3::Zero()) *
+        make_pose(rot_x(pitch_deg * kDeg), Vec3::Zero());
   } else if (mounting == "e3") {
-    T = ahead_mounting_e3().T_ee_cam;  // the book's end effector frame taken at the tool centre, z up
+    // The printed calibration's end effector frame taken at the tool centre, z up, turned by
+    // `azimuth` about the tool axis.
+    T = make_pose(rot_z(azimuth_deg * kDeg), Vec3::Zero()) * ahead_mounting_e3().T_ee_cam;
   } else if (mounting == "e4") {
-    T = lateral_mounting_e4().T_ee_cam;
+    T = make_pose(rot_z(azimuth_deg * kDeg), Vec3::Zero()) * lateral_mounting_e4().T_ee_cam;
   }
   return T * make_pose(rot_z(roll_deg * kDeg), Vec3::Zero());
 }

@@ -57,8 +57,10 @@ struct CameraSpec {
   std::string mounting = "none";        ///< none | over_tool | e3 | e4
   double height_mm = 186.0;             ///< over_tool: above the tool centre
   double offset_mm = 55.0;              ///< over_tool: r_AB
-  double azimuth_deg = 0.0;             ///< over_tool: direction of the offset in the tool frame
+  double azimuth_deg = 0.0;             ///< over_tool: direction of the offset in the tool frame;
+                                        ///< e3/e4: the printed mounting turned about the tool axis
   double yaw_deg = -90.0;               ///< over_tool: camera axes turned about the tool axis
+  double pitch_deg = 0.0;               ///< over_tool: the camera tilted about its own x axis
   double roll_deg = 0.0;                ///< any mounting: a final turn about the optical axis
   int window_w = 128;                   ///< grabbed sub-image (px)
   int window_h = 128;
