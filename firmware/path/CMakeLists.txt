@@ -1,2 +1,3 @@
 visforce_firmware_module(visforce_path
+  SOURCES path_log.cpp matching.cpp feedforward.cpp
   DEPENDS visforce_vision)

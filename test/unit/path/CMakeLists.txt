@@ -1,0 +1,6 @@
+visforce_unit_test(unit_path
+  SOURCES
+    test_path_log.cpp
+    test_matching.cpp
+    test_feedforward.cpp
+  DEPENDS visforce_path)
