@@ -48,15 +48,9 @@ AppendResult PathLog::append(double x, double y, double theta, std::int64_t t_us
     const double dx = x - last.x;
     const double dy = y - last.y;
     const double dist = std::hypot(dx, dy);
-    // Advance along the path: along the last displacement when there is one, else the distance.
-    double advance = dist;
-    if (size_ >= 2) {
-      const PathEntry& prev = at(size_ - 2);
-      const double px = last.x - prev.x;
-      const double py = last.y - prev.y;
-      const double pn = std::hypot(px, py);
-      if (pn > 0.0) advance = (dx * px + dy * py) / pn;
-    }
+    // Advance along the last entry's tangent: its normal turned by ±90°.
+    const double sg = tangent_sign < 0.0 ? -1.0 : 1.0;
+    const double advance = sg * (-std::sin(last.theta) * dx + std::cos(last.theta) * dy);
     if (!(advance >= min_spacing_mm)) return AppendResult::too_close;
     e.theta = last.theta + vision::wrap_angle(theta - last.theta);
     e.s = last.s + dist;

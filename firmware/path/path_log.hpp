@@ -13,9 +13,11 @@
 // of (6.11)), counter-clockwise about the plane normal (abs z). The log unwraps it so that θ
 // is continuous along the path and dθ/ds is the signed curvature of the path in the direction
 // of travel (positive for a left turn seen from above). Arc length grows along the direction
-// of travel; an entry that does not advance along the path by at least `min_spacing_mm` is
-// refused (the camera stood still or measured behind the last entry), which keeps the curvature
-// fit well posed.
+// of travel, which is the logged normal turned by +90° (`tangent_sign` = +1: the normal points
+// away from an object on the left of the direction of travel) or by −90° (−1). An entry that
+// does not advance along the last entry's tangent by at least `min_spacing_mm` is refused (the
+// camera stood still or measured behind the last entry), which keeps the curvature fit well
+// posed.
 
 #include <cstdint>
 
@@ -46,6 +48,8 @@ class PathLog {
  public:
   /// Smallest advance along the path tangent accepted for a new entry (mm).
   double min_spacing_mm = 0.05;
+  /// Direction of travel relative to the logged normal (see file comment).
+  double tangent_sign = 1.0;
 
   void clear();
   /// Appends one measurement. No allocation.

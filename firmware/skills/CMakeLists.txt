@@ -1,2 +1,9 @@
 visforce_firmware_module(visforce_skills
+  SOURCES
+    double_contact.cpp
+    contour_following.cpp
+    corner.cpp
+    alignment.cpp
+    guarded_approach.cpp
+    edge_features.cpp
   DEPENDS visforce_tff visforce_path)

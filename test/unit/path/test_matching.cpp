@@ -16,6 +16,7 @@ constexpr double kPi = std::numbers::pi;
 // path rotates at the same rate).
 PathLog circle_log(double R, int dir, double step, int n) {
   PathLog log;
+  log.tangent_sign = dir;  // the disc inside lies left of counter-clockwise travel
   for (int i = 0; i < n; ++i) {
     const double phi = dir * step * i / R;
     log.append(R * std::cos(phi), R * std::sin(phi), phi, i);

@@ -36,20 +36,28 @@ TEST(PathLog, UnwrapsAnglesAcrossPi) {
 
 TEST(PathLog, RefusesEntriesThatDoNotAdvance) {
   PathLog log;
-  EXPECT_EQ(log.append(0, 0, 0, 0), AppendResult::appended);
-  EXPECT_EQ(log.append(0.01, 0, 0, 1), AppendResult::too_close);
-  EXPECT_EQ(log.append(1, 0, 0, 2), AppendResult::appended);
-  EXPECT_EQ(log.append(0.5, 0.1, 0, 3), AppendResult::too_close) << "behind the last entry";
-  EXPECT_EQ(log.append(1.02, 0.0, 0, 4), AppendResult::too_close);
-  EXPECT_EQ(log.append(2, 0, 0, 5), AppendResult::appended);
-  EXPECT_EQ(log.append(NAN, 0, 0, 6), AppendResult::not_finite);
-  EXPECT_EQ(log.size(), 3);
+  const double n = -kPi / 2;  // normal −y: travel along +x with the object on the left
+  EXPECT_EQ(log.append(0, 0, n, 0), AppendResult::appended);
+  EXPECT_EQ(log.append(0.01, 0, n, 1), AppendResult::too_close);
+  EXPECT_EQ(log.append(1, 0, n, 2), AppendResult::appended);
+  EXPECT_EQ(log.append(0.5, 0.1, n, 3), AppendResult::too_close) << "behind the last entry";
+  EXPECT_EQ(log.append(1.02, 0.0, n, 4), AppendResult::too_close);
+  EXPECT_EQ(log.append(1.5, 3.0, n, 4), AppendResult::appended) << "sideways but ahead";
+  EXPECT_EQ(log.append(2, 0, n, 5), AppendResult::appended);
+  EXPECT_EQ(log.append(NAN, 0, n, 6), AppendResult::not_finite);
+  EXPECT_EQ(log.size(), 4);
+  // The other sense: the object on the right, travel along −x.
+  PathLog right;
+  right.tangent_sign = -1.0;
+  EXPECT_EQ(right.append(0, 0, n, 0), AppendResult::appended);
+  EXPECT_EQ(right.append(1, 0, n, 1), AppendResult::too_close);
+  EXPECT_EQ(right.append(-1, 0, n, 2), AppendResult::appended);
 }
 
 TEST(PathLog, RingDropsTheOldestAndKeepsArcLength) {
   PathLog log;
   EXPECT_NO_ALLOCATION({
-    for (int i = 0; i < kPathLogCapacity + 10; ++i) log.append(1.0 * i, 0.0, 0.0, i);
+    for (int i = 0; i < kPathLogCapacity + 10; ++i) log.append(1.0 * i, 0.0, -kPi / 2, i);
   });
   EXPECT_EQ(log.size(), kPathLogCapacity);
   EXPECT_EQ(log.dropped(), 10);
@@ -60,11 +68,11 @@ TEST(PathLog, RingDropsTheOldestAndKeepsArcLength) {
 
 TEST(PathLog, TruncateDropsTheNewest) {
   PathLog log;
-  for (int i = 0; i < 10; ++i) log.append(1.0 * i, 0.0, 0.0, i);
+  for (int i = 0; i < 10; ++i) log.append(1.0 * i, 0.0, -kPi / 2, i);
   log.truncate(6);
   EXPECT_EQ(log.size(), 6);
   EXPECT_DOUBLE_EQ(log.newest().x, 5.0);
-  EXPECT_EQ(log.append(6.0, 0.0, 0.0, 11), AppendResult::appended);
+  EXPECT_EQ(log.append(6.0, 0.0, -kPi / 2, 11), AppendResult::appended);
   EXPECT_DOUBLE_EQ(log.newest().s, 6.0);
 }
 

@@ -1,0 +1,140 @@
+#include "skills/alignment.hpp"
+
+#include <cmath>
+
+namespace visforce::skills {
+
+const char* to_string(AlignmentStep s) {
+  switch (s) {
+    case AlignmentStep::centre: return "centre";
+    case AlignmentStep::rotate: return "rotate";
+    case AlignmentStep::tilt: return "tilt";
+    case AlignmentStep::distance: return "distance";
+    case AlignmentStep::done: return "done";
+  }
+  return "unknown";
+}
+
+void Alignment::reset() {
+  step_ = AlignmentStep::centre;
+  held_ = 0;
+  ring_n_ = 0;
+  ring_i_ = 0;
+  dir_x_ = dir_y_ = 1.0;
+  last_h_ = last_w_ = -1.0;
+}
+
+double Alignment::average(double* ring, double value) {
+  int n = config.average_samples;
+  if (n < 1) n = 1;
+  if (n > kMaxAverageSamples) n = kMaxAverageSamples;
+  ring[ring_i_ % n] = value;
+  const int count = ring_n_ + 1 < n ? ring_n_ + 1 : n;
+  double sum = 0.0;
+  for (int i = 0; i < count; ++i) sum += ring[i];
+  return sum / count;
+}
+
+AlignmentOutput Alignment::step(const vision::ImageView& image) {
+  if (config.object == AlignmentObject::rectangle) {
+    vision::RectangleConfig rc;
+    rc.principal = {config.camera.c_x, config.camera.c_y};
+    const auto f = vision::rectangle_features(image, rc);
+    if (!f.ok()) return step(vision::SignedAreas{}, 0.0, 0.0, 0.0, 0.0, false);
+    return step(f->areas, f->w_p, f->h_p, f->delta_alpha, f->delta_beta, true);
+  }
+  const auto areas = vision::signed_areas(image);
+  const auto ext = vision::object_extent(image);
+  if (!areas.ok() || !ext.ok()) return step(vision::SignedAreas{}, 0.0, 0.0, 0.0, 0.0, false);
+  return step(areas.value(), ext->width, ext->height, 0.0, 0.0, true);
+}
+
+// (5.1)-(5.4)
+AlignmentOutput Alignment::step(const vision::SignedAreas& a, double w_p, double h_p, double delta_alpha,
+                                double delta_beta, bool features_valid) {
+  const AlignmentConfig& c = config;
+  AlignmentOutput out;
+  out.step = step_;
+  if (!features_valid || a.object_pixels <= 0 || !(w_p > 0.0) || !(h_p > 0.0)) return out;  // stand still
+  AlignmentMeasurement& m = out.m;
+  m.valid = true;
+  m.w_p = w_p;
+  m.h_p = h_p;
+  const double N = a.object_pixels;
+  m.e_x_px = a.xs_ra / N * 0.5 * w_p;  // (A.29)
+  m.e_y_px = a.ys_ra / N * 0.5 * h_p;  // (A.30)
+  const double spread = w_p * w_p - h_p * h_p;
+  m.phi = std::abs(spread) > 1.0 ? 2.0 * a.xys_ra / spread : 0.0;  // (A.31)
+  m.z_m = vision::depth_from_width(c.camera, c.x_w, w_p);          // (5.4)
+  const bool rect = c.object == AlignmentObject::rectangle;
+  if (rect) {
+    m.delta_alpha = average(ring_a_, delta_alpha);
+    m.delta_beta = average(ring_b_, delta_beta);
+    ++ring_i_;
+    if (ring_n_ < kMaxAverageSamples) ++ring_n_;
+  }
+  const double mm_per_px = c.camera.mu_p * -m.z_m / c.camera.f;  // (3.22) at the measured depth
+  const int s = static_cast<int>(step_);
+  // Step 1 (always): centre.
+  out.V_cam(0) = c.K_xy * m.e_x_px * mm_per_px;
+  out.V_cam(1) = c.K_xy * m.e_y_px * mm_per_px;
+  out.conditions[0] = std::abs(m.e_x_px) < c.centre_px && std::abs(m.e_y_px) < c.centre_px;
+  // Step 2: rotate about z (not for a circle).
+  if (c.object == AlignmentObject::circle) {
+    out.conditions[1] = true;
+  } else {
+    if (s >= 2) out.V_cam(5) = c.rz_sign * c.K_rz * m.phi;
+    out.conditions[1] = std::abs(m.phi) < c.angle_rad;
+  }
+  // Step 3: tilt.
+  if (rect) {
+    if (s >= 3) {
+      out.V_cam(3) = c.tilt_sign_x * c.K_tilt * m.delta_alpha;  // (5.1)
+      out.V_cam(4) = c.tilt_sign_y * c.K_tilt * m.delta_beta;   // (5.2)
+    }
+    out.conditions[2] = std::abs(m.delta_alpha) < c.tilt_rad && std::abs(m.delta_beta) < c.tilt_rad;
+  } else {
+    const int delta_h = static_cast<int>(std::lround(w_p - h_p));
+    out.conditions[2] = std::abs(delta_h) <= c.delta_h_px;
+    if (s >= 3 && !out.conditions[2]) {
+      // Hill climbing on the perceived height (x tilt) and, for an ellipse, width (y tilt).
+      if (last_h_ >= 0.0 && h_p < last_h_) dir_x_ = -dir_x_;
+      out.V_cam(3) = dir_x_ * c.omega_search;
+      if (c.object == AlignmentObject::ellipse) {
+        if (last_w_ >= 0.0 && w_p < last_w_) dir_y_ = -dir_y_;
+        out.V_cam(4) = dir_y_ * c.omega_search;
+      }
+    }
+    last_h_ = h_p;
+    last_w_ = w_p;
+  }
+  // Orbit feedforward about the object's centre (Fig. 5.2): v = −ω × (0, 0, z^m).
+  out.V_ff(0) = -out.V_cam(4) * m.z_m;
+  out.V_ff(1) = out.V_cam(3) * m.z_m;
+  out.V_cam(0) += out.V_ff(0);
+  out.V_cam(1) += out.V_ff(1);
+  // Step 4: distance.
+  if (s >= 4) out.V_cam(2) = -c.K_z * (c.z_d - m.z_m);  // (5.3)
+  out.conditions[3] = std::abs(c.z_d - m.z_m) < c.depth_mm;
+  // Transitions: the next step starts when all previous end conditions hold.
+  bool all_previous = true;
+  for (int i = 0; i < s - 1 && i < 4; ++i) all_previous = all_previous && out.conditions[i];
+  const bool current_ok = s <= 4 && out.conditions[s - 1];
+  if (step_ != AlignmentStep::done && all_previous && current_ok) {
+    if (++held_ >= (s == 4 ? c.hold_samples : 1)) {
+      step_ = static_cast<AlignmentStep>(s + 1);
+      held_ = 0;
+    }
+  } else {
+    held_ = 0;
+  }
+  if (step_ == AlignmentStep::done) {
+    bool all = true;
+    for (bool b : out.conditions) all = all && b;
+    out.done = all;
+  }
+  out.step = step_;
+  return out;
+}
+
+}  // namespace visforce::skills

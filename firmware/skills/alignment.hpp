@@ -1,0 +1,113 @@
+#pragma once
+// Image-based 3D alignment of an eye-in-hand camera with a planar object (chapter 5). The task
+// frame is the camera frame; every output is a camera twist [v; ω] on camera axes (x right of
+// the image, y up, z into the camera; the object lies at z < 0).
+//
+// Rectangle (§5.1.3, Fig. 5.5), four steps; each step keeps the previous steps' control and
+// starts when the previous steps' end conditions all hold:
+//
+//   1 centre ──(|e_x|,|e_y| < centre_px)──▶ 2 rotate z ──(|φ| < angle)──▶ 3 tilt x, y
+//     ──(|Δα|,|Δβ| < tilt)──▶ 4 distance ──(|z^d − z^m| < depth_mm, all held
+//     `hold_samples` images)──▶ done
+//
+//   1: v_x, v_y from XS_ra, YS_ra (A.29)/(A.30), turned into the centre offset in pixels
+//      (e_x = XS_ra/N·w_p/2, e_y = YS_ra/N·h_p/2) and into mm at the depth (5.4).
+//   2: ω_z from XYS_ra (A.31): φ = 2·XYS_ra/(w_p² − h_p²) for a w_p × h_p rectangle.
+//   3: ω_x = K·Δα (5.1), ω_y = K·Δβ (5.2), Δα and Δβ averaged over `average_samples` images
+//      (10, §5.3.5), with the orbit feedforward of Fig. 5.2 — the translation that keeps the
+//      object's centre (at depth z^m on the optical axis) still: v^ff = −ω × (0, 0, z^m), i.e.
+//      v_y^ff = ω_x·z^m, v_x^ff = −ω_y·z^m.
+//   4: v_z = −K_z·(z^d − z^m) (5.3) with z^m = −x_w·f/(w_p·μ_p) (5.4).
+//
+// Circle and ellipse (§5.1.1, §5.1.2): steps 1, 2 (ellipse only: a circle has no axis) and 4 as
+// above with the extents of the object; step 3 has no signed feature and searches the maximum
+// of the perceived height (x tilt) and width (y tilt, ellipse) by hill climbing: rotate at
+// ±ω_search with the orbit feedforward and reverse when the size shrinks. The book found this
+// ill-conditioned near the goal; the end condition is Δh_p = w_p − h_p ≤ delta_h_px (circle).
+//
+// Signs: `tilt_sign` relates (5.1)/(5.2) to the camera rotation. With the vision module's angle
+// convention (α, β counter-clockwise in the image) the rotation that makes the opposite sides
+// parallel is ω_x = −K·Δα, ω_y = +K·Δβ; the unit test closes the loop on rendered images and
+// checks that the default signs converge.
+
+#include <cstdint>
+
+#include "core/types.hpp"
+#include "vision/alignment_features.hpp"
+#include "vision/camera_model.hpp"
+
+namespace visforce::skills {
+
+enum class AlignmentObject : std::uint8_t { rectangle, circle, ellipse };
+enum class AlignmentStep : std::uint8_t { centre = 1, rotate = 2, tilt = 3, distance = 4, done = 5 };
+const char* to_string(AlignmentStep s);
+
+inline constexpr int kMaxAverageSamples = 32;
+
+struct AlignmentConfig {
+  AlignmentObject object = AlignmentObject::rectangle;
+  vision::CameraIntrinsics camera{};
+  double x_w = 80.0;         ///< real width of the object (mm): long side or diameter, (5.4)
+  double z_d = -300.0;       ///< desired depth of the object plane in the camera (mm, < 0), (5.3)
+  double K_xy = 2.0;         ///< 1/s, centring
+  double K_rz = 1.0;         ///< 1/s, rotation about z
+  double K_tilt = 2.0;       ///< 1/s, (5.1), (5.2)
+  double K_z = 1.0;          ///< 1/s, (5.3)
+  double tilt_sign_x = -1.0; ///< see file comment
+  double tilt_sign_y = 1.0;
+  double rz_sign = 1.0;
+  int average_samples = 10;  ///< §5.3.5
+  // end conditions
+  double centre_px = 1.0;
+  double angle_rad = 0.005;
+  double tilt_rad = 0.004;
+  double depth_mm = 1.0;
+  int hold_samples = 5;
+  // circle / ellipse step 3
+  double omega_search = 0.02;  ///< rad/s
+  int delta_h_px = 1;
+};
+
+struct AlignmentMeasurement {
+  bool valid = false;
+  double e_x_px = 0.0, e_y_px = 0.0;  ///< centre offsets (pixels)
+  double phi = 0.0;                   ///< rotation of the long axis in the image (rad)
+  double delta_alpha = 0.0, delta_beta = 0.0;  ///< averaged (rad)
+  double w_p = 0.0, h_p = 0.0;        ///< pixels
+  double z_m = 0.0;                   ///< (5.4) (mm)
+};
+
+struct AlignmentOutput {
+  AlignmentStep step = AlignmentStep::centre;
+  Twist V_cam = Twist::Zero();
+  Twist V_ff = Twist::Zero();  ///< the orbit feedforward part of V_cam (Fig. 5.2)
+  AlignmentMeasurement m{};
+  bool conditions[4] = {};     ///< end conditions of steps 1..4 this image
+  bool done = false;
+};
+
+class Alignment {
+ public:
+  AlignmentConfig config{};
+
+  void reset();
+  /// One image. No allocation.
+  AlignmentOutput step(const vision::ImageView& image);
+  /// The control law on already extracted features (what step() calls after feature extraction).
+  AlignmentOutput step(const vision::SignedAreas& areas, double w_p, double h_p, double delta_alpha, double delta_beta,
+                       bool features_valid);
+  AlignmentStep current() const { return step_; }
+
+ private:
+  double average(double* ring, double value);
+  AlignmentStep step_ = AlignmentStep::centre;
+  int held_ = 0;
+  double ring_a_[kMaxAverageSamples] = {};
+  double ring_b_[kMaxAverageSamples] = {};
+  int ring_n_ = 0, ring_i_ = 0;
+  // hill climbing (circle/ellipse)
+  double dir_x_ = 1.0, dir_y_ = 1.0;
+  double last_h_ = -1.0, last_w_ = -1.0;
+};
+
+}  // namespace visforce::skills

@@ -1,0 +1,220 @@
+#include "skills/corner.hpp"
+
+#include <cmath>
+
+#include "path/feedforward.hpp"
+#include "vision/curvature.hpp"
+
+namespace visforce::skills {
+
+// (6.10)-(6.14) for a line given by a point and its angle.
+Result<vision::PlanarLine> image_line_to_plane(const vision::PlanarLine& image_line, const ContourImageInput& in,
+                                               const ContourVisionConfig& cfg) {
+  const Pose T_abs_cam = in.T_abs_ee * in.T_ee_cam;
+  const auto depth = plane_depth_in_camera(T_abs_cam, cfg.plane_z_abs);
+  if (!depth.ok()) return depth.error();
+  const Vec3 P_cam = vision::back_project(cfg.camera, {image_line.x, image_line.y}, depth.value());
+  const Vec3 P = T_abs_cam * P_cam;
+  const Vec3 n = T_abs_cam.linear() * Vec3(std::cos(image_line.theta), std::sin(image_line.theta), 0.0);
+  const double inv_k = cfg.k_cam > 0.0 ? 1.0 / cfg.k_cam : 0.0;
+  return vision::PlanarLine{P.x() + in.F_abs.x() * inv_k, P.y() + in.F_abs.y() * inv_k, std::atan2(n.y(), n.x())};
+}
+
+Result<vision::PlanarLine> plane_line_to_image(const vision::PlanarLine& plane_line, const ContourImageInput& in,
+                                               const ContourVisionConfig& cfg) {
+  const Pose T_abs_cam = in.T_abs_ee * in.T_ee_cam;
+  const double inv_k = cfg.k_cam > 0.0 ? 1.0 / cfg.k_cam : 0.0;
+  const Vec3 P(plane_line.x - in.F_abs.x() * inv_k, plane_line.y - in.F_abs.y() * inv_k, cfg.plane_z_abs);
+  const Vec3 P_cam = T_abs_cam.inverse() * P;
+  const auto p = vision::project(cfg.camera, P_cam);
+  if (!p.ok()) return p.error();
+  const Vec3 n = T_abs_cam.linear().transpose() * Vec3(std::cos(plane_line.theta), std::sin(plane_line.theta), 0.0);
+  return vision::PlanarLine{p->x_p, p->y_p, std::atan2(n.y(), n.x())};
+}
+
+void CornerVision::reset() {
+  vision_.reset();
+  pending_ = false;
+  refined_ = false;
+  restart_log_ = false;
+  have_line_ = false;
+  event_ = {};
+}
+
+CornerVisionResult CornerVision::step(const vision::ImageView& image, const ContourImageInput& in, bool ee_turning_fast,
+                                      bool corner_passed) {
+  vision_.config = contour;
+  CornerVisionResult out;
+  if (corner_passed) pending_ = false;
+  path::PlanarPose coc{};
+  out.contour = vision_.measure(image, in, coc);
+  const double threshold = corner.detector.min_angle_change;
+  if (out.contour.contour_valid) {
+    const auto cc = image_line_to_plane({out.contour.x_p, 0.0, out.contour.theta_cam}, in, contour);
+    const bool after_corner =
+        pending_ && std::abs(vision::wrap_angle(coc.theta - tool_line_.theta)) > 0.5 * threshold;
+    if (cc.ok()) {
+      last_contour_ = cc.value();
+      have_line_ = true;
+      // §7.2: refine the corner once the camera is back over the contour after it.
+      if (after_corner && !refined_ && !ee_turning_fast &&
+          std::abs(out.contour.x_cam_mm) <= corner.refine_max_x_cam_mm) {
+        const auto oc = vision::offset_corner(tool_line_, cc.value());  // (7.1)-(7.4)
+        if (oc.ok()) {
+          event_.kind = CornerEventKind::refined;
+          event_.offset_corner = oc.value();
+          event_.turn = vision::wrap_angle(cc->theta - tool_line_.theta);
+          // The vertex: the point of the line after at distance r_t from the tool line.
+          const auto v = vision::line_intersection(
+              {tool_line_.x - contour.offset_sign * contour.r_t * std::cos(tool_line_.theta),
+               tool_line_.y - contour.offset_sign * contour.r_t * std::sin(tool_line_.theta), tool_line_.theta},
+              cc.value());
+          if (v.ok()) event_.vertex = v.value();
+          out.event = event_;
+          refined_ = true;
+        }
+      }
+    }
+    if (!ee_turning_fast && in.log_contour) {
+      if (after_corner && !restart_log_) {
+        vision_.log().clear();  // the log restarts with the edge after the corner
+        restart_log_ = true;
+      }
+      out.contour.append = vision_.log().append(coc.x, coc.y, coc.theta, in.t_us);
+      out.contour.logged = out.contour.append == path::AppendResult::appended ||
+                           out.contour.append == path::AppendResult::dropped_oldest;
+      if (out.contour.logged) out.contour.entry = vision_.log().newest();
+      if (out.contour.logged && !pending_) tool_line_ = {coc.x, coc.y, coc.theta};
+    }
+    // Beyond the book (§7.4): the top lines must see the edge too.
+    if (!pending_ && corner.look_ahead_rows > 0.0) {
+      vision::ScanConfig ahead = contour.scan;
+      ahead.frame.u_c = 0.5 * (image.width() - 1);
+      ahead.frame.v_c = 0.5 * (image.height() - 1) - corner.look_ahead_rows;
+      out.look_ahead_edge = vision::scan_contour(image, ahead).ok();
+    }
+  } else if (!pending_ && have_line_ && !ee_turning_fast) {
+    const auto prev = plane_line_to_image(last_contour_, in, contour);
+    if (prev.ok()) {
+      const vision::CornerDetection det = vision::detect_corner(image, prev.value(), corner.detector);
+      out.corner_status = det.status;
+      if (det.status == vision::CornerStatus::corner) {
+        const auto after = image_line_to_plane(
+            {det.rescan.tangent.point_x, det.rescan.tangent.point_y, det.rescan.tangent.theta}, in, contour);
+        const auto vertex = image_line_to_plane({det.corner.x(), det.corner.y(), 0.0}, in, contour);
+        if (after.ok() && vertex.ok()) {
+          const auto oc = vision::offset_corner(tool_line_, after.value());  // (7.1)-(7.4)
+          if (oc.ok()) {
+            event_ = {};
+            event_.kind = CornerEventKind::detected;
+            event_.offset_corner = oc.value();
+            event_.vertex = Vec2(vertex->x, vertex->y);
+            event_.turn = vision::wrap_angle(after->theta - tool_line_.theta);
+            event_.theta_before = tool_line_.theta;
+            out.event = event_;
+            pending_ = true;
+            refined_ = false;
+            restart_log_ = false;
+          }
+        }
+      }
+    }
+  }
+  if (!pending_) vision_.match_and_feedforward(in, out.contour);
+  return out;
+}
+
+const char* to_string(CornerState s) {
+  switch (s) {
+    case CornerState::normal: return "normal";
+    case CornerState::look_ahead: return "look_ahead";
+    case CornerState::slow_down: return "slow_down";
+    case CornerState::corner: return "corner";
+    case CornerState::speed_up: return "speed_up";
+  }
+  return "unknown";
+}
+
+void CornerPlanner::reset() {
+  state_ = CornerState::normal;
+  v_ = -1.0;
+  corner_ = {};
+  turned_ = 0.0;
+}
+
+CornerPlannerOutput CornerPlanner::step(const CornerPlannerInput& in) {
+  const CornerPlannerConfig& c = config;
+  if (v_ < 0.0) v_ = c.v_normal;
+  CornerPlannerOutput out;
+  if (in.event.kind == CornerEventKind::detected && (state_ == CornerState::normal || state_ == CornerState::look_ahead ||
+                                                     state_ == CornerState::speed_up)) {
+    corner_ = in.event;
+    state_ = CornerState::slow_down;
+  } else if (in.event.kind == CornerEventKind::refined && state_ == CornerState::slow_down) {
+    corner_.offset_corner = in.event.offset_corner;
+    corner_.vertex = in.event.vertex;
+    corner_.turn = in.event.turn;
+  }
+  const Vec2 dir(std::cos(in.tool.theta), std::sin(in.tool.theta));
+  const Vec2 to_corner = corner_.offset_corner - Vec2(in.tool.x, in.tool.y);
+  switch (state_) {
+    case CornerState::normal:
+    case CornerState::look_ahead: {
+      const bool blind = !in.look_ahead_edge && c.v_normal > c.v_centre_limit;
+      state_ = blind ? CornerState::look_ahead : CornerState::normal;
+      const double target = blind ? c.v_centre_limit : c.v_normal;
+      v_ = v_ > target ? (v_ - c.a_slow_down * in.dt_s > target ? v_ - c.a_slow_down * in.dt_s : target)
+                       : (v_ + c.a_speed_up * in.dt_s < target ? v_ + c.a_speed_up * in.dt_s : target);
+      break;
+    }
+    case CornerState::slow_down: {
+      const double d = to_corner.dot(dir);
+      out.distance_to_corner = d;
+      // Reach v_corner at the corner: v² = v_c² + 2·a·d.
+      const double reach = std::sqrt(c.v_corner * c.v_corner + 2.0 * c.a_slow_down * (d > 0.0 ? d : 0.0));
+      double target = reach < c.v_normal ? reach : c.v_normal;
+      if (target < c.v_corner) target = c.v_corner;
+      const double dv = c.a_slow_down * in.dt_s;
+      v_ = v_ - dv > target ? v_ - dv : (target < v_ ? target : v_);
+      out.override_feedforward = true;
+      out.omega_ff = 0.0;
+      if (d <= 0.0) {
+        state_ = CornerState::corner;
+        theta_entry_ = in.tool.theta;
+        theta_prev_ = in.tool.theta;
+        turned_ = 0.0;
+        v_ = c.v_corner;
+      }
+      break;
+    }
+    case CornerState::corner: {
+      turned_ += vision::wrap_angle(in.tool.theta - theta_prev_);
+      theta_prev_ = in.tool.theta;
+      v_ = c.v_corner;
+      const double sign = corner_.turn >= 0.0 ? 1.0 : -1.0;
+      out.override_feedforward = true;
+      out.omega_ff = path::corner_arc_feedforward(v_, c.r_t, in.F_y, c.k_tool, sign, in.task_z_up);  // (7.5)
+      if (sign * turned_ >= sign * corner_.turn - c.turn_done_tolerance) {
+        state_ = CornerState::speed_up;
+        out.corner_passed = true;
+        out.omega_ff = 0.0;
+      }
+      break;
+    }
+    case CornerState::speed_up: {
+      v_ += c.a_speed_up * in.dt_s;
+      if (v_ >= c.v_normal) {
+        v_ = c.v_normal;
+        state_ = CornerState::normal;
+      }
+      break;
+    }
+  }
+  out.turned = turned_;
+  out.state = state_;
+  out.v_x = v_;
+  out.log_contour = std::abs(in.omega_vs) <= c.fast_turn;
+  return out;
+}
+
+}  // namespace visforce::skills

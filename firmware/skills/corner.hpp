@@ -1,0 +1,151 @@
+#pragma once
+// Contour following at corners (chapter 7): the vision side watches the path ahead for a corner
+// (§7.2: a failed normal scan, a clean re-scan turned by more than a threshold), places the
+// offset corner (7.1)-(7.4) and refines it once the camera is back over the contour; the control
+// side runs the finite-state planner of Fig. 7.5 (§7.3):
+//
+//      normal ──corner detected──▶ slow_down ──tool at offset corner──▶ corner
+//        ▲  ▲                                                            │ turned by the
+//        │  └──────────────── speed_up ◀───────────────────────────────-─┘ corner angle
+//        │      v = v_normal        (v ramps up at a_speed_up)
+//        └── look_ahead (beyond the book, §7.4): the top image lines see no edge while
+//            v > v_centre_limit: v is capped at v_centre_limit until the corner is detected.
+//
+//  normal:    v = v_normal, feedforward from the path log (chapter 6).
+//  slow_down: v falls to v_corner so that it is reached at the corner (a_slow_down); the
+//             feedforward is 0 (a straight edge); contour data measured while the end effector
+//             turns fast (|ω_vs| > fast_turn) is not logged.
+//  corner:    v = v_corner, the arc feedforward (7.5) about the task z axis.
+//  speed_up:  v ramps to v_normal; the log restarts with the edge after the corner.
+
+#include <cstdint>
+
+#include "core/status.hpp"
+#include "path/matching.hpp"
+#include "skills/contour_following.hpp"
+#include "vision/corner_detector.hpp"
+
+namespace visforce::skills {
+
+// ---- image line <-> contour plane ----
+
+/// A contour line seen in the image (image-plane pixels, θ from y_p counter-clockwise) as a line
+/// in the contour plane (abs), corrected for the camera-setup compliance (6.14). The line's θ is
+/// the angle of its normal (cos θ, sin θ) about abs z (vision::PlanarLine's convention).
+Result<vision::PlanarLine> image_line_to_plane(const vision::PlanarLine& image_line, const ContourImageInput& in,
+                                               const ContourVisionConfig& cfg);
+/// The inverse, for predicting where a known plane line appears in the current image.
+Result<vision::PlanarLine> plane_line_to_image(const vision::PlanarLine& plane_line, const ContourImageInput& in,
+                                               const ContourVisionConfig& cfg);
+
+// ---- vision side ----
+
+struct CornerVisionConfig {
+  vision::CornerConfig detector{};
+  double refine_max_x_cam_mm = 1.5;  ///< camera "back over the contour" for the refinement (§7.2)
+  /// Look-ahead on the top lines (beyond the book, §7.4): a scan band centred this many pixels
+  /// above the image centre; negative disables it.
+  double look_ahead_rows = -1.0;
+};
+
+enum class CornerEventKind : std::uint8_t { none, detected, refined };
+
+struct CornerEvent {
+  CornerEventKind kind = CornerEventKind::none;
+  Vec2 offset_corner = Vec2::Zero();  ///< (7.4) in the plane (mm)
+  Vec2 vertex = Vec2::Zero();         ///< the contour's corner in the plane (mm)
+  double turn = 0.0;                  ///< θ_z(2) − θ_z(1) (rad), + a left turn
+  double theta_before = 0.0;          ///< tool-path line angle before (normal angle, rad)
+};
+
+struct CornerVisionResult {
+  ContourVisionResult contour{};
+  vision::CornerStatus corner_status = vision::CornerStatus::straight;
+  CornerEvent event{};
+  bool look_ahead_edge = true;  ///< the top lines see an edge (or the look-ahead is off)
+};
+
+/// The chapter-6 pipeline plus corner detection and refinement. One corner at a time.
+class CornerVision {
+ public:
+  ContourVisionConfig contour{};
+  CornerVisionConfig corner{};
+
+  void reset();
+  /// One image. `ee_turning_fast` suppresses logging (§7.3); `corner_passed` tells that the
+  /// tool has left the corner (the planner's speed_up), which restarts the log and re-arms the
+  /// detector. No allocation.
+  CornerVisionResult step(const vision::ImageView& image, const ContourImageInput& in, bool ee_turning_fast,
+                          bool corner_passed);
+
+  const ContourVision& pipeline() const { return vision_; }
+  bool corner_pending() const { return pending_; }
+
+ private:
+  ContourVision vision_;
+  bool pending_ = false;   ///< a corner was detected, the tool has not passed it
+  bool refined_ = false;
+  bool restart_log_ = false;
+  bool have_line_ = false;
+  vision::PlanarLine last_contour_{};  ///< the corrected contour (not offset), plane
+  vision::PlanarLine tool_line_{};     ///< the corrected offset contour before the corner
+  CornerEvent event_{};
+};
+
+// ---- control side: the planner of Fig. 7.5 ----
+
+enum class CornerState : std::uint8_t { normal, look_ahead, slow_down, corner, speed_up };
+const char* to_string(CornerState s);
+
+struct CornerPlannerConfig {
+  double v_normal = 50.0;        ///< mm/s (§7.4)
+  double v_corner = 10.0;        ///< mm/s round the corner
+  double v_centre_limit = 50.0;  ///< highest speed the centre lines alone see corners at (§7.4)
+  double a_slow_down = 100.0;    ///< mm/s²
+  double a_speed_up = 50.0;      ///< mm/s²
+  double r_t = 12.5;             ///< tool radius (mm), (7.5)
+  double k_tool = 13.2;          ///< tool stiffness (N/mm), §7.4, (7.5)
+  double turn_done_tolerance = 0.03;  ///< rad: the corner is taken when the task frame turned this close
+  double fast_turn = 0.5;        ///< rad/s: |ω_vs| above this is a fast end-effector turn (§7.3)
+};
+
+struct CornerPlannerInput {
+  double dt_s = 0.01;
+  path::PlanarPose tool{};      ///< actual tool centre and task frame angle (plane, abs)
+  double task_z_up = -1.0;      ///< ẑ_t · ẑ_abs
+  double F_y = 0.0;             ///< normal force (N)
+  double omega_vs = 0.0;        ///< the end effector's visual-servoing rate (rad/s)
+  CornerEvent event{};          ///< from the vision side (kind none when nothing new)
+  bool look_ahead_edge = true;
+};
+
+struct CornerPlannerOutput {
+  CornerState state = CornerState::normal;
+  double v_x = 0.0;                 ///< tangential set-point (mm/s)
+  bool override_feedforward = false;  ///< use `omega_ff` instead of the path log's
+  double omega_ff = 0.0;            ///< about the task z axis (rad/s)
+  bool log_contour = true;          ///< false while the end effector turns fast
+  bool corner_passed = false;       ///< true once, when the corner state ends
+  double distance_to_corner = 0.0;  ///< along the tool's direction (mm), in slow_down
+  double turned = 0.0;              ///< task frame rotation since the corner began (rad)
+};
+
+class CornerPlanner {
+ public:
+  CornerPlannerConfig config{};
+
+  void reset();
+  CornerPlannerOutput step(const CornerPlannerInput& in);
+  CornerState state() const { return state_; }
+  const CornerEvent& corner() const { return corner_; }
+
+ private:
+  CornerState state_ = CornerState::normal;
+  double v_ = -1.0;  ///< current set-point (negative: not started)
+  CornerEvent corner_{};
+  double theta_entry_ = 0.0;
+  double theta_prev_ = 0.0;
+  double turned_ = 0.0;
+};
+
+}  // namespace visforce::skills

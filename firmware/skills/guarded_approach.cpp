@@ -1,0 +1,23 @@
+#include "skills/guarded_approach.hpp"
+
+namespace visforce::skills {
+
+// (4.1)
+GuardedApproachOutput guarded_approach(const GuardedApproachConfig& cfg, double F_m, bool visible, double distance_mm) {
+  GuardedApproachOutput out;
+  out.v_force = cfg.K_f * cfg.k_inv * (F_m - cfg.F_d);
+  if (!visible) {
+    out.v_vision = cfg.v_vs_max;
+    out.capped = true;
+  } else if (distance_mm > 0.0) {
+    out.v_vision = cfg.K_vs * distance_mm;
+    if (out.v_vision >= cfg.v_vs_max) {
+      out.v_vision = cfg.v_vs_max;
+      out.capped = true;
+    }
+  }
+  out.v = out.v_force + out.v_vision;
+  return out;
+}
+
+}  // namespace visforce::skills

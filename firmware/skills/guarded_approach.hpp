@@ -1,0 +1,32 @@
+#pragma once
+// Guarded approach with shared force + vision control on one axial direction (§8.3, type a1 of
+// Fig. 4.3): v = v^f + v^vs with v^f = K^f·k_inv·(F^m − F^d) (Table 3.1) and v^vs = K^vs·d^m,
+// d^m the probe-to-object distance the camera sees along the approach direction. While the
+// object is not visible the vision part is held at its cap (about 60 mm/s in §8.3); it never
+// exceeds the cap and stops (0) once the camera sees zero distance, leaving the force part to
+// build the contact up to F^d.
+//
+// Sign: the direction's positive axis points towards the object, so the contact force on the
+// robot is negative along it and F^d < 0 (−30 N): with F^m = 0, v^f = K·k_inv·30 = 9 mm/s.
+
+namespace visforce::skills {
+
+struct GuardedApproachConfig {
+  double K_f = 4.0;        ///< 1/s (§8.3)
+  double k_inv = 0.075;    ///< mm/N (§8.3)
+  double F_d = -30.0;      ///< N (§8.3)
+  double K_vs = 3.0;       ///< 1/s, §3.3: 2..5/s
+  double v_vs_max = 60.0;  ///< mm/s, the cap (§8.3)
+};
+
+struct GuardedApproachOutput {
+  double v_force = 0.0;   ///< mm/s
+  double v_vision = 0.0;  ///< mm/s
+  double v = 0.0;         ///< the sum (mm/s)
+  bool capped = false;    ///< the vision part is at its cap (not visible, or far)
+};
+
+/// One cycle of the shared law. `visible` false: the object is not in view. (4.1)
+GuardedApproachOutput guarded_approach(const GuardedApproachConfig& cfg, double F_m, bool visible, double distance_mm);
+
+}  // namespace visforce::skills
