@@ -36,26 +36,27 @@ double Alignment::average(double* ring, double value) {
 }
 
 AlignmentOutput Alignment::step(const vision::ImageView& image) {
+  const auto areas = vision::signed_areas(image);
+  const auto ext = vision::object_extent(image);
+  if (!areas.ok() || !ext.ok()) return step(vision::SignedAreas{}, 0.0, 0.0, false, 0.0, 0.0);
   if (config.object == AlignmentObject::rectangle) {
     vision::RectangleConfig rc;
     rc.principal = {config.camera.c_x, config.camera.c_y};
+    rc.window = config.edge_window;
     const auto f = vision::rectangle_features(image, rc);
-    if (!f.ok()) return step(vision::SignedAreas{}, 0.0, 0.0, 0.0, 0.0, false);
-    return step(f->areas, f->w_p, f->h_p, f->delta_alpha, f->delta_beta, true);
+    if (f.ok()) return step(f->areas, f->w_p, f->h_p, true, f->delta_alpha, f->delta_beta);
   }
-  const auto areas = vision::signed_areas(image);
-  const auto ext = vision::object_extent(image);
-  if (!areas.ok() || !ext.ok()) return step(vision::SignedAreas{}, 0.0, 0.0, 0.0, 0.0, false);
-  return step(areas.value(), ext->width, ext->height, 0.0, 0.0, true);
+  // No edge features (a circle or ellipse, or a rectangle not yet centred): the extents.
+  return step(areas.value(), ext->width, ext->height, false, 0.0, 0.0);
 }
 
 // (5.1)-(5.4)
-AlignmentOutput Alignment::step(const vision::SignedAreas& a, double w_p, double h_p, double delta_alpha,
-                                double delta_beta, bool features_valid) {
+AlignmentOutput Alignment::step(const vision::SignedAreas& a, double w_p, double h_p, bool tilt_valid,
+                                double delta_alpha, double delta_beta) {
   const AlignmentConfig& c = config;
   AlignmentOutput out;
   out.step = step_;
-  if (!features_valid || a.object_pixels <= 0 || !(w_p > 0.0) || !(h_p > 0.0)) return out;  // stand still
+  if (a.object_pixels <= 0 || !(w_p > 0.0) || !(h_p > 0.0)) return out;  // stand still
   AlignmentMeasurement& m = out.m;
   m.valid = true;
   m.w_p = w_p;
@@ -67,11 +68,14 @@ AlignmentOutput Alignment::step(const vision::SignedAreas& a, double w_p, double
   m.phi = std::abs(spread) > 1.0 ? 2.0 * a.xys_ra / spread : 0.0;  // (A.31)
   m.z_m = vision::depth_from_width(c.camera, c.x_w, w_p);          // (5.4)
   const bool rect = c.object == AlignmentObject::rectangle;
-  if (rect) {
+  if (rect && tilt_valid) {
     m.delta_alpha = average(ring_a_, delta_alpha);
     m.delta_beta = average(ring_b_, delta_beta);
     ++ring_i_;
     if (ring_n_ < kMaxAverageSamples) ++ring_n_;
+  } else if (rect) {
+    ring_n_ = 0;  // the average restarts when the edges come back
+    ring_i_ = 0;
   }
   const double mm_per_px = c.camera.mu_p * -m.z_m / c.camera.f;  // (3.22) at the measured depth
   const int s = static_cast<int>(step_);
@@ -88,11 +92,14 @@ AlignmentOutput Alignment::step(const vision::SignedAreas& a, double w_p, double
   }
   // Step 3: tilt.
   if (rect) {
-    if (s >= 3) {
-      out.V_cam(3) = c.tilt_sign_x * c.K_tilt * m.delta_alpha;  // (5.1)
-      out.V_cam(4) = c.tilt_sign_y * c.K_tilt * m.delta_beta;   // (5.2)
+    const double y_w = c.x_w * h_p / w_p;
+    m.tilt_x = m.delta_alpha * -m.z_m / c.x_w;
+    m.tilt_y = m.delta_beta * -m.z_m / y_w;
+    if (s >= 3 && tilt_valid) {
+      out.V_cam(3) = c.tilt_sign_x * (c.K_tilt * -m.z_m / c.x_w) * m.delta_alpha;  // (5.1)
+      out.V_cam(4) = c.tilt_sign_y * (c.K_tilt * -m.z_m / y_w) * m.delta_beta;     // (5.2)
     }
-    out.conditions[2] = std::abs(m.delta_alpha) < c.tilt_rad && std::abs(m.delta_beta) < c.tilt_rad;
+    out.conditions[2] = tilt_valid && std::abs(m.tilt_x) < c.tilt_rad && std::abs(m.tilt_y) < c.tilt_rad;
   } else {
     const int delta_h = static_cast<int>(std::lround(w_p - h_p));
     out.conditions[2] = std::abs(delta_h) <= c.delta_h_px;

@@ -13,8 +13,12 @@
 //   1: v_x, v_y from XS_ra, YS_ra (A.29)/(A.30), turned into the centre offset in pixels
 //      (e_x = XS_ra/N·w_p/2, e_y = YS_ra/N·h_p/2) and into mm at the depth (5.4).
 //   2: ω_z from XYS_ra (A.31): φ = 2·XYS_ra/(w_p² − h_p²) for a w_p × h_p rectangle.
-//   3: ω_x = K·Δα (5.1), ω_y = K·Δβ (5.2), Δα and Δβ averaged over `average_samples` images
-//      (10, §5.3.5), with the orbit feedforward of Fig. 5.2 — the translation that keeps the
+//   3: ω_x = K_θx·Δα (5.1), ω_y = K_θy·Δβ (5.2), Δα and Δβ averaged over `average_samples`
+//      images (10, §5.3.5). Under perspective a tilt τ about x turns the side edges by ±a·τ/|z|
+//      (a the half width), so Δα ≈ τ·x_w/|z| and likewise Δβ ≈ τ_y·y_w/|z| (y_w = x_w·h_p/w_p):
+//      the gains are set as K_θx = K_tilt·|z^m|/x_w and K_θy = K_tilt·|z^m|/y_w, which makes the
+//      loop's rate K_tilt whatever the object's size and distance, and the end condition is on
+//      the tilt so estimated (τ̂_x = Δα·|z^m|/x_w). With the orbit feedforward of Fig. 5.2 — the translation that keeps the
 //      object's centre (at depth z^m on the optical axis) still: v^ff = −ω × (0, 0, z^m), i.e.
 //      v_y^ff = ω_x·z^m, v_x^ff = −ω_y·z^m.
 //   4: v_z = −K_z·(z^d − z^m) (5.3) with z^m = −x_w·f/(w_p·μ_p) (5.4).
@@ -51,16 +55,17 @@ struct AlignmentConfig {
   double z_d = -300.0;       ///< desired depth of the object plane in the camera (mm, < 0), (5.3)
   double K_xy = 2.0;         ///< 1/s, centring
   double K_rz = 1.0;         ///< 1/s, rotation about z
-  double K_tilt = 2.0;       ///< 1/s, (5.1), (5.2)
+  double K_tilt = 1.0;       ///< 1/s on the estimated tilt, (5.1), (5.2) (see file comment)
+  int edge_window = 48;      ///< relative-area window on each edge (pixels, even)
   double K_z = 1.0;          ///< 1/s, (5.3)
-  double tilt_sign_x = -1.0; ///< see file comment
+  double tilt_sign_x = 1.0;  ///< see file comment
   double tilt_sign_y = 1.0;
   double rz_sign = 1.0;
   int average_samples = 10;  ///< §5.3.5
   // end conditions
   double centre_px = 1.0;
   double angle_rad = 0.005;
-  double tilt_rad = 0.004;
+  double tilt_rad = 0.003;    ///< on the estimated tilt τ̂ (about 0.17°)
   double depth_mm = 1.0;
   int hold_samples = 5;
   // circle / ellipse step 3
@@ -73,6 +78,7 @@ struct AlignmentMeasurement {
   double e_x_px = 0.0, e_y_px = 0.0;  ///< centre offsets (pixels)
   double phi = 0.0;                   ///< rotation of the long axis in the image (rad)
   double delta_alpha = 0.0, delta_beta = 0.0;  ///< averaged (rad)
+  double tilt_x = 0.0, tilt_y = 0.0;           ///< estimated tilts τ̂ (rad)
   double w_p = 0.0, h_p = 0.0;        ///< pixels
   double z_m = 0.0;                   ///< (5.4) (mm)
 };
@@ -93,9 +99,10 @@ class Alignment {
   void reset();
   /// One image. No allocation.
   AlignmentOutput step(const vision::ImageView& image);
-  /// The control law on already extracted features (what step() calls after feature extraction).
-  AlignmentOutput step(const vision::SignedAreas& areas, double w_p, double h_p, double delta_alpha, double delta_beta,
-                       bool features_valid);
+  /// The control law on already extracted features (what step() calls after feature
+  /// extraction). `tilt_valid`: Δα, Δβ were measured (the rectangle's edge windows fit).
+  AlignmentOutput step(const vision::SignedAreas& areas, double w_p, double h_p, bool tilt_valid, double delta_alpha,
+                       double delta_beta);
   AlignmentStep current() const { return step_; }
 
  private:

@@ -1,5 +1,9 @@
 visforce_unit_test(unit_skills
   SOURCES
+    scene_render.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/../vision/synthetic_image.cpp
     test_double_contact.cpp
     test_contour_loop.cpp
+    test_alignment.cpp
   DEPENDS visforce_skills)
+target_include_directories(unit_skills PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../vision)
