@@ -178,14 +178,13 @@ CornerPlannerOutput CornerPlanner::step(const CornerPlannerInput& in) {
       v_ = v_ - dv > target ? v_ - dv : (target < v_ ? target : v_);
       out.override_feedforward = true;
       out.omega_ff = 0.0;
-      if (d <= 0.0) {
-        state_ = CornerState::corner;
-        theta_entry_ = in.tool.theta;
-        theta_prev_ = in.tool.theta;
-        turned_ = 0.0;
-        v_ = c.v_corner;
-      }
-      break;
+      if (d > 0.0) break;
+      // The tool is at the offset corner: take it from this cycle on.
+      state_ = CornerState::corner;
+      theta_entry_ = in.tool.theta;
+      theta_prev_ = in.tool.theta;
+      turned_ = 0.0;
+      [[fallthrough]];
     }
     case CornerState::corner: {
       turned_ += vision::wrap_angle(in.tool.theta - theta_prev_);

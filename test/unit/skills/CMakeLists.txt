@@ -5,5 +5,7 @@ visforce_unit_test(unit_skills
     test_double_contact.cpp
     test_contour_loop.cpp
     test_alignment.cpp
+    test_corner.cpp
+    test_guarded_edge.cpp
   DEPENDS visforce_skills)
 target_include_directories(unit_skills PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../vision)

@@ -1,0 +1,156 @@
+// Corners (chapter 7): the planner of Fig. 7.5 on a kinematic tool, and the corner detection and
+// refinement of §7.2 on rendered images of a 90° convex corner.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "no_allocation.hpp"
+#include "scene_render.hpp"
+#include "skills/corner.hpp"
+
+namespace visforce::skills {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// The tool centre runs along y = -12.5 towards a 90° left corner at the origin: the offset
+// corner of (7.1) is (0, -12.5) and the tool must round the vertex on a 12.5 mm arc.
+TEST(CornerPlanner, SlowsDownTurnsAtConstantSpeedAndSpeedsUp) {
+  CornerPlanner p;
+  p.config.v_normal = 50.0;
+  p.config.v_corner = 10.0;
+  CornerEvent ev;
+  ev.kind = CornerEventKind::detected;
+  ev.offset_corner = Vec2(0.0, -12.5);
+  ev.turn = kPi / 2;
+  path::PlanarPose tool{-40.0, -12.5, 0.0};
+  const double dt = 0.01;
+  bool saw[5] = {};
+  double v_at_corner = -1.0;
+  double turned_total = 0.0;
+  int passed = 0;
+  double max_v_in_corner = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    CornerPlannerInput in;
+    in.dt_s = dt;
+    in.tool = tool;
+    in.F_y = 30.0;
+    in.event = k == 0 ? ev : CornerEvent{};
+    CornerPlannerOutput out{};
+    EXPECT_NO_ALLOCATION({ out = p.step(in); });
+    saw[static_cast<int>(out.state)] = true;
+    if (out.state == CornerState::corner) {
+      if (v_at_corner < 0) v_at_corner = out.v_x;
+      max_v_in_corner = std::max(max_v_in_corner, out.v_x);
+      EXPECT_TRUE(out.override_feedforward);
+      // (7.5) about the downward task z: −v/(r_t − F/k).
+      EXPECT_NEAR(out.omega_ff, -out.v_x / (12.5 - 30.0 / 13.2), 1e-12);
+    }
+    if (out.corner_passed) ++passed;
+    // Kinematic tool: moves along its heading; the task frame turns at −ω_ff about abs z
+    // (task z down) — the end effector's arc of radius r_t − F/k.
+    const double w_abs = out.override_feedforward ? -out.omega_ff : 0.0;
+    tool.x += out.v_x * dt * std::cos(tool.theta);
+    tool.y += out.v_x * dt * std::sin(tool.theta);
+    tool.theta += w_abs * dt;
+    turned_total += w_abs * dt;
+    if (out.state == CornerState::normal && saw[static_cast<int>(CornerState::speed_up)]) break;
+  }
+  EXPECT_TRUE(saw[static_cast<int>(CornerState::slow_down)]);
+  EXPECT_TRUE(saw[static_cast<int>(CornerState::corner)]);
+  EXPECT_TRUE(saw[static_cast<int>(CornerState::speed_up)]);
+  EXPECT_EQ(passed, 1);
+  EXPECT_NEAR(v_at_corner, 10.0, 1e-9) << "v_corner reached at the corner";
+  EXPECT_NEAR(max_v_in_corner, 10.0, 1e-9) << "constant speed round the corner";
+  EXPECT_NEAR(turned_total, kPi / 2, 0.03);
+  EXPECT_NEAR(tool.theta, kPi / 2, 0.03);
+  EXPECT_EQ(p.state(), CornerState::normal);
+}
+
+TEST(CornerPlanner, LookAheadCapsTheSpeedWhileTheTopLinesSeeNoEdge) {
+  CornerPlanner p;
+  p.config.v_normal = 80.0;
+  p.config.v_centre_limit = 50.0;
+  CornerPlannerInput in;
+  in.look_ahead_edge = false;
+  CornerPlannerOutput out;
+  for (int k = 0; k < 100; ++k) out = p.step(in);
+  EXPECT_EQ(out.state, CornerState::look_ahead);
+  EXPECT_DOUBLE_EQ(out.v_x, 50.0);
+  in.look_ahead_edge = true;
+  for (int k = 0; k < 200; ++k) out = p.step(in);
+  EXPECT_EQ(out.state, CornerState::normal);
+  EXPECT_DOUBLE_EQ(out.v_x, 80.0);
+  // Below the centre-lines limit the look-ahead does not slow down.
+  CornerPlanner slow;
+  slow.config.v_normal = 40.0;
+  in.look_ahead_edge = false;
+  out = slow.step(in);
+  EXPECT_EQ(out.state, CornerState::normal);
+  EXPECT_DOUBLE_EQ(out.v_x, 40.0);
+}
+
+// Camera 100 mm above the plane (5.6 px/mm, §7.4), looking down, its y axis along the travel
+// (+x abs), its x axis to the right (−y abs); 128×128 image.
+Pose camera_at(double x, double y, double heading) {
+  Mat3 R;
+  const Vec3 fy(std::cos(heading), std::sin(heading), 0.0);
+  const Vec3 fx(std::sin(heading), -std::cos(heading), 0.0);
+  R.col(0) = fx;
+  R.col(1) = fy;
+  R.col(2) = Vec3(0, 0, 1);
+  return make_pose(R, Vec3(x, y, 100.0));
+}
+
+TEST(CornerVision, DetectsAndRefinesA90DegreeCorner) {
+  // Object: the quadrant x < 0, y > 0 (to the left of travel along +x), corner at the origin.
+  const test::WorldSdf sdf = test::world_polygon({{-300, 0}, {0, 0}, {0, 300}, {-300, 300}});
+  CornerVision cv;
+  cv.contour.camera.c_x = 63.5;
+  cv.contour.camera.c_y = 63.5;
+  cv.contour.scan.principal = {63.5, 63.5};
+  cv.contour.r_t = 12.5;
+  cv.contour.k_cam = 21.2;
+  ContourImageInput in;
+  in.T_ee_cam = Pose::Identity();
+  in.T_ee_tf = Pose::Identity();
+  bool detected = false;
+  CornerEvent ev{};
+  int logged = 0;
+  for (double x = -40.0; x < 8.0 && !detected; x += 0.5) {
+    in.T_abs_ee = camera_at(x, 0.0, 0.0);
+    const auto img = test::render_scene(in.T_abs_ee, cv.contour.camera, 128, 128, sdf);
+    const CornerVisionResult r = cv.step(img.view(), in, false, false);
+    if (r.contour.logged) ++logged;
+    if (r.event.kind == CornerEventKind::detected) {
+      detected = true;
+      ev = r.event;
+      EXPECT_LT(x, 2.0) << "detected before the camera passed the corner";
+    }
+  }
+  ASSERT_TRUE(detected);
+  EXPECT_GT(logged, 50);
+  // Logged entries are the offset contour y = -12.5 (the tool path before the corner).
+  EXPECT_NEAR(cv.pipeline().log().newest().y, -12.5, 0.3);
+  EXPECT_NEAR(ev.offset_corner.x(), 0.0, 1.0);
+  EXPECT_NEAR(ev.offset_corner.y(), -12.5, 0.3);
+  EXPECT_NEAR(ev.turn, kPi / 2, 0.1);
+  EXPECT_TRUE(cv.corner_pending());
+  // The end effector turns; once the camera is back over the edge after the corner (x = 0,
+  // looking along +y) the corner is refined from a centred measurement.
+  in.T_abs_ee = camera_at(0.0, 15.0, kPi / 2);
+  const auto img = test::render_scene(in.T_abs_ee, cv.contour.camera, 128, 128, sdf);
+  const CornerVisionResult r = cv.step(img.view(), in, false, false);
+  ASSERT_EQ(r.event.kind, CornerEventKind::refined);
+  EXPECT_NEAR(r.event.offset_corner.x(), 0.0, 0.2);
+  EXPECT_NEAR(r.event.offset_corner.y(), -12.5, 0.2);
+  EXPECT_NEAR(r.event.turn, kPi / 2, 0.02);
+  EXPECT_NEAR(r.event.vertex.norm(), 0.0, 0.3);
+  // The log restarted with the edge after the corner: the offset line x = 12.5.
+  EXPECT_EQ(cv.pipeline().log().size(), 1);
+  EXPECT_NEAR(cv.pipeline().log().newest().x, 12.5, 0.3);
+}
+
+}  // namespace
+}  // namespace visforce::skills

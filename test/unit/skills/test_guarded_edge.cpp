@@ -1,0 +1,53 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "skills/edge_features.hpp"
+#include "skills/guarded_approach.hpp"
+
+namespace visforce::skills {
+namespace {
+
+TEST(GuardedApproach, BookNumbers) {  // §8.3
+  const GuardedApproachConfig cfg;
+  // Free space, object not visible: 9 mm/s of force control plus the capped vision part.
+  auto o = guarded_approach(cfg, 0.0, false, 0.0);
+  EXPECT_NEAR(o.v_force, 9.0, 1e-12);
+  EXPECT_DOUBLE_EQ(o.v_vision, 60.0);
+  EXPECT_TRUE(o.capped);
+  // Visible, 10 mm away: K_vs·d.
+  o = guarded_approach(cfg, 0.0, true, 10.0);
+  EXPECT_DOUBLE_EQ(o.v_vision, 30.0);
+  EXPECT_FALSE(o.capped);
+  // Far: capped.
+  EXPECT_DOUBLE_EQ(guarded_approach(cfg, 0.0, true, 100.0).v_vision, 60.0);
+  // Zero distance seen: vision stops, force builds the contact; at F = F_d nothing moves.
+  o = guarded_approach(cfg, -10.0, true, 0.0);
+  EXPECT_DOUBLE_EQ(o.v_vision, 0.0);
+  EXPECT_NEAR(o.v_force, 4.0 * 0.075 * 20.0, 1e-12);
+  EXPECT_NEAR(guarded_approach(cfg, -30.0, true, -1.0).v, 0.0, 1e-12);
+  // Too much force: back off.
+  EXPECT_LT(guarded_approach(cfg, -40.0, true, -1.0).v, 0.0);
+}
+
+TEST(EdgeFeatures, FrameRelativeToTheEdge) {
+  vision::ContourScan scan;
+  scan.status = vision::ScanStatus::ok;
+  vision::CameraIntrinsics cam;
+  // Edge 20 px right of the centre at 200 mm: x_cam = 20·0.011·200/6.146 mm (6.10).
+  scan.tangent.x_p = 20.0;
+  scan.tangent.theta = 0.1;
+  const EdgeFeatures f = edge_features(scan, cam, -200.0);
+  ASSERT_TRUE(f.valid);
+  EXPECT_NEAR(f.distance_mm, -20.0 * 0.011 * 200.0 / 6.146, 1e-9);
+  EXPECT_DOUBLE_EQ(f.angle, -0.1);
+  EdgeFeatureConfig c;
+  c.distance_sign = -1.0;
+  c.offset_mm = 5.0;
+  EXPECT_NEAR(edge_features(scan, cam, -200.0, c).distance_mm, 20.0 * 0.011 * 200.0 / 6.146 - 5.0, 1e-9);
+  scan.status = vision::ScanStatus::no_start_point;
+  EXPECT_FALSE(edge_features(scan, cam, -200.0).valid);
+}
+
+}  // namespace
+}  // namespace visforce::skills
