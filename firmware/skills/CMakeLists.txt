@@ -6,4 +6,5 @@ visforce_firmware_module(visforce_skills
     alignment.cpp
     guarded_approach.cpp
     edge_features.cpp
+    hooks.cpp
   DEPENDS visforce_tff visforce_path)

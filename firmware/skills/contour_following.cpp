@@ -7,11 +7,16 @@
 
 namespace visforce::skills {
 
+Result<double> contour_depth(double depth_mm, double plane_z_abs, const Pose& T_abs_cam) {
+  if (depth_mm < 0.0) return depth_mm;
+  return plane_depth_in_camera(T_abs_cam, plane_z_abs);
+}
+
 // (6.10)-(6.14)
 Result<path::PlanarPose> ContourVision::contour_in_plane(double x_p, double theta_cam, const ContourImageInput& in,
                                                          bool offset) const {
   const Pose T_abs_cam = in.T_abs_ee * in.T_ee_cam;
-  const auto depth = plane_depth_in_camera(T_abs_cam, config.plane_z_abs);
+  const auto depth = contour_depth(config.depth_mm, config.plane_z_abs, T_abs_cam);
   if (!depth.ok()) return depth.error();
   vision::ContourChainInput c;
   c.x_p = x_p;
@@ -37,7 +42,7 @@ ContourVisionResult ContourVision::measure(const vision::ImageView& image, const
                                            path::PlanarPose& coc) {
   ContourVisionResult out;
   const Pose T_abs_cam = in.T_abs_ee * in.T_ee_cam;
-  const auto depth = plane_depth_in_camera(T_abs_cam, config.plane_z_abs);
+  const auto depth = contour_depth(config.depth_mm, config.plane_z_abs, T_abs_cam);
   if (!depth.ok()) return out;
   out.depth_mm = depth.value();
   const vision::ContourScan scan = vision::scan_contour(image, config.scan);  // (6.8), (6.9)
@@ -89,21 +94,21 @@ ContourVisionResult ContourVision::step(const vision::ImageView& image, const Co
   return out;
 }
 
-// (6.3)-(6.6)
-ContourControlOutput contour_control(const ContourControlConfig& cfg, const Twist& V_tf_cmd, const ContourSighting& seen,
-                                     const Pose& T_abs_ee, const Pose& T_ee_tf, const Pose& T_ee_cam, double dt_s) {
+// (6.4)-(6.6)
+ContourControlOutput contour_rotation(const ContourControlConfig& cfg, const Twist& V_tf_cmd, const ContourSighting& seen,
+                                      const Pose& T_abs_tf, const Pose& T_abs_cam) {
   ContourControlOutput out;
-  const Pose T_abs_tf = T_abs_ee * T_ee_tf;
   if (seen.valid && seen.age_us <= cfg.max_vision_age_us) {
-    const auto g = geometry_from_poses(T_abs_tf, T_abs_ee * T_ee_cam, cfg.plane_z_abs);
-    if (g.ok()) {
-      const auto w1 = omega1_up(cfg.K_vs, seen.x_cam_mm, g.value());  // (6.4)
+    const auto depth = contour_depth(cfg.depth_mm, cfg.plane_z_abs, T_abs_cam);
+    if (depth.ok()) {
+      const DoubleContactGeometry g = geometry_at_depth(T_abs_tf, T_abs_cam, depth.value());
+      const auto w1 = omega1_up(cfg.K_vs, seen.x_cam_mm, g);  // (6.4)
       if (w1.ok()) out.omega1 = w1.value();
       if (cfg.use_omega2) {
         const Vec3 x_tf = T_abs_tf.linear().col(0);
         const Vec3 y_tf = T_abs_tf.linear().col(1);
         const Vec2 v_A = V_tf_cmd(0) * Vec2(x_tf.x(), x_tf.y()) + V_tf_cmd(1) * Vec2(y_tf.x(), y_tf.y());
-        const auto w2 = omega2_up(v_A, contour_tangent_abs(seen.theta_cam, g.value()), g.value());  // (6.5)
+        const auto w2 = omega2_up(v_A, contour_tangent_abs(seen.theta_cam, g), g);  // (6.5)
         if (w2.ok()) out.omega2 = w2.value();
       }
     }
@@ -112,7 +117,14 @@ ContourControlOutput contour_control(const ContourControlConfig& cfg, const Twis
   if (w > cfg.max_omega_vs) w = cfg.max_omega_vs;
   if (w < -cfg.max_omega_vs) w = -cfg.max_omega_vs;
   out.omega_vs = w;
-  out.command = compose_double_contact(V_tf_cmd, w, T_abs_ee, T_ee_tf, dt_s);  // (6.3)
+  return out;
+}
+
+// (6.3)-(6.6)
+ContourControlOutput contour_control(const ContourControlConfig& cfg, const Twist& V_tf_cmd, const ContourSighting& seen,
+                                     const Pose& T_abs_ee, const Pose& T_ee_tf, const Pose& T_ee_cam, double dt_s) {
+  ContourControlOutput out = contour_rotation(cfg, V_tf_cmd, seen, T_abs_ee * T_ee_tf, T_abs_ee * T_ee_cam);
+  out.command = compose_double_contact(V_tf_cmd, out.omega_vs, T_abs_ee, T_ee_tf, dt_s);  // (6.3)
   return out;
 }
 

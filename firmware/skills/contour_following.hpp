@@ -33,6 +33,9 @@ struct ContourVisionConfig {
   vision::CameraIntrinsics camera{};
   vision::ScanConfig scan{};
   double plane_z_abs = 0.0;  ///< height of the contour (the workpiece's top edge) in abs (mm)
+  /// < 0: the contour's depth in the camera frame is this fixed value (mm), the book's way
+  /// (the camera rides at a known height); otherwise it follows from plane_z_abs and the pose.
+  double depth_mm = 0.0;
   double r_t = 12.5;         ///< tool radius (mm), (6.12)
   double offset_sign = 1.0;  ///< +1: the tool is on the contour frame's +x side (see file comment)
   double k_cam = 21.2;       ///< camera-setup stiffness (N/mm), (6.14)
@@ -110,6 +113,7 @@ class ContourVision {
 struct ContourControlConfig {
   double K_vs = 3.0;          ///< 1/s: visual servoing of B, (6.4); §3.3: 2..5/s
   double plane_z_abs = 0.0;
+  double depth_mm = 0.0;      ///< < 0: fixed depth of B in the camera frame (see ContourVisionConfig)
   bool use_omega2 = true;     ///< the tangent-based feedforward of B, (6.5)
   std::int64_t max_vision_age_us = 200'000;  ///< older vision: ω1 = ω2 = 0
   double max_omega_vs = 2.0;  ///< rad/s: clamp of ω1 + ω2 (the robot's wrist limit is higher)
@@ -129,6 +133,14 @@ struct ContourControlOutput {
   double omega_vs = 0.0;
   DoubleContactCommand command{};
 };
+
+/// Depth of the contour in the camera frame for a camera pose: the fixed depth when given (< 0),
+/// else from the plane. (6.10)
+Result<double> contour_depth(double depth_mm, double plane_z_abs, const Pose& T_abs_cam);
+
+/// ω1 + ω2 of (6.4)-(6.6) about abs z for the controller's twist and the latest sighting.
+ContourControlOutput contour_rotation(const ContourControlConfig& cfg, const Twist& V_tf_cmd, const ContourSighting& seen,
+                                      const Pose& T_abs_tf, const Pose& T_abs_cam);
 
 /// (6.3)-(6.6) around the hybrid controller's twist. No state.
 ContourControlOutput contour_control(const ContourControlConfig& cfg, const Twist& V_tf_cmd, const ContourSighting& seen,

@@ -11,7 +11,7 @@ namespace visforce::skills {
 Result<vision::PlanarLine> image_line_to_plane(const vision::PlanarLine& image_line, const ContourImageInput& in,
                                                const ContourVisionConfig& cfg) {
   const Pose T_abs_cam = in.T_abs_ee * in.T_ee_cam;
-  const auto depth = plane_depth_in_camera(T_abs_cam, cfg.plane_z_abs);
+  const auto depth = contour_depth(cfg.depth_mm, cfg.plane_z_abs, T_abs_cam);
   if (!depth.ok()) return depth.error();
   const Vec3 P_cam = vision::back_project(cfg.camera, {image_line.x, image_line.y}, depth.value());
   const Vec3 P = T_abs_cam * P_cam;

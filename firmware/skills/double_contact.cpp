@@ -50,15 +50,19 @@ Result<double> plane_depth_in_camera(const Pose& T_abs_cam, double plane_z_abs) 
   return -t;  // the point on the axis lies at z_cam = −t
 }
 
-Result<DoubleContactGeometry> geometry_from_poses(const Pose& T_abs_tf, const Pose& T_abs_cam, double plane_z_abs) {
-  const auto depth = plane_depth_in_camera(T_abs_cam, plane_z_abs);
-  if (!depth.ok()) return depth.error();
-  const Vec3 B = T_abs_cam * Vec3(0.0, 0.0, depth.value());
+DoubleContactGeometry geometry_at_depth(const Pose& T_abs_tf, const Pose& T_abs_cam, double depth_cam) {
+  const Vec3 B = T_abs_cam * Vec3(0.0, 0.0, depth_cam);
   DoubleContactGeometry g;
   g.r_AB = Vec2(B.x() - T_abs_tf.translation().x(), B.y() - T_abs_tf.translation().y());
   g.cam_x = planar_unit(T_abs_cam.linear().col(0));
   g.cam_y = planar_unit(T_abs_cam.linear().col(1));
   return g;
+}
+
+Result<DoubleContactGeometry> geometry_from_poses(const Pose& T_abs_tf, const Pose& T_abs_cam, double plane_z_abs) {
+  const auto depth = plane_depth_in_camera(T_abs_cam, plane_z_abs);
+  if (!depth.ok()) return depth.error();
+  return geometry_at_depth(T_abs_tf, T_abs_cam, depth.value());
 }
 
 // (6.3)

@@ -60,6 +60,9 @@ Vec2 contour_tangent_abs(double theta_cam, const DoubleContactGeometry& g);
 /// is (nearly) parallel to the plane.
 Result<DoubleContactGeometry> geometry_from_poses(const Pose& T_abs_tf, const Pose& T_abs_cam, double plane_z_abs);
 
+/// The same with B on the optical axis at the camera-frame depth `depth_cam` (< 0).
+DoubleContactGeometry geometry_at_depth(const Pose& T_abs_tf, const Pose& T_abs_cam, double depth_cam);
+
 /// Depth of the plane z = plane_z_abs along the optical axis, in camera coordinates (< 0 in
 /// front of the camera): the ^c_cam z of (6.10). `ill_conditioned` as above.
 Result<double> plane_depth_in_camera(const Pose& T_abs_cam, double plane_z_abs);

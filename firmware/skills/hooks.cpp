@@ -1,0 +1,557 @@
+// The skills' adapters to the partitions' hook interface (partitions/skill_hooks.hpp). Each
+// adapter only translates: the laws live in the skill modules and are tested there.
+#include <cmath>
+#include <cstring>
+
+#include "partitions/skill_hooks.hpp"
+#include "path/feedforward.hpp"
+#include "skills/registry.hpp"
+
+namespace visforce::skills {
+
+namespace {
+
+using partitions::ControlContext;
+using partitions::FirmwareConfig;
+using partitions::SkillControlOutput;
+using partitions::SkillHooks;
+using partitions::SkillId;
+using partitions::VisionContext;
+using partitions::VisionResult;
+
+constexpr int kThz = 5;
+
+SkillParameters g_parameters{};
+
+double task_z_up(const Pose& T_abs_tf) { return T_abs_tf.linear()(2, 2) >= 0.0 ? 1.0 : -1.0; }
+
+template <class T>
+void put_payload(VisionResult& r, const T& value) {
+  static_assert(sizeof(T) <= partitions::kSkillPayloadBytes, "payload too large");
+  std::memcpy(r.payload, &value, sizeof(T));
+  r.payload_size = sizeof(T);
+}
+
+template <class T>
+bool get_payload(const VisionResult& r, T& value) {
+  if (r.payload_size != sizeof(T)) return false;
+  std::memcpy(&value, r.payload, sizeof(T));
+  return true;
+}
+
+/// The camera in the grabbed sub-image: the calibrated principal point moved by the window.
+vision::CameraIntrinsics sub_image_camera(const FirmwareConfig& cfg, int u0, int v0) {
+  vision::CameraIntrinsics c = cfg.camera.intrinsics;
+  c.c_x -= u0;
+  c.c_y -= v0;
+  return c;
+}
+
+ContourVisionConfig contour_vision_config(const VisionContext& ctx) {
+  const FirmwareConfig& cfg = *ctx.config;
+  const SkillParameters& p = g_parameters;
+  ContourVisionConfig c;
+  c.camera = sub_image_camera(cfg, ctx.window_u0, ctx.window_v0);
+  c.scan = cfg.vision.scan;
+  c.scan.principal = {c.camera.c_x, c.camera.c_y};
+  c.depth_mm = cfg.camera.contour_depth_mm;
+  c.r_t = cfg.tool.radius_mm;
+  c.offset_sign = cfg.vision.object_side == partitions::ObjectSide::left ? 1.0 : -1.0;
+  c.k_cam = cfg.camera.stiffness_n_mm;
+  c.k_inv_tool = cfg.tool.compliance_mm_n;
+  c.m = p.curvature_m;
+  c.T_vs_s = cfg.vision.rate_hz > 0.0 ? 1.0 / cfg.vision.rate_hz : 0.04;
+  c.curvature = p.curvature;
+  c.compliance_in_feedforward = p.compliance_in_feedforward;
+  c.max_log_x_cam_mm = p.max_log_x_cam_mm;
+  return c;
+}
+
+ContourImageInput image_input(const VisionContext& ctx) {
+  ContourImageInput in;
+  in.t_us = ctx.exposure_us;
+  in.T_abs_ee = ctx.pose.T_abs_ee;
+  in.T_ee_cam = ctx.config->camera.T_ee_cam;
+  in.T_ee_tf = ctx.pose.T_ee_tf;
+  const Pose T_abs_tf = ctx.pose.T_abs_ee * ctx.pose.T_ee_tf;
+  const Vec3 F_abs = T_abs_tf.linear() * ctx.pose.W_tf.head<3>();
+  in.F_abs = Vec2(F_abs.x(), F_abs.y());
+  in.F_y = ctx.pose.W_tf(1);
+  in.v_x = ctx.pose.V_tf_cmd(0);
+  return in;
+}
+
+void fill_contour(const ContourVisionResult& c, double depth, VisionResult& r) {
+  r.contour.valid = c.contour_valid;
+  r.contour.scan = static_cast<std::uint8_t>(c.scan_status);
+  r.contour.x_p = c.x_p;
+  r.contour.theta = c.theta_cam;
+  r.contour.x_cam = c.x_cam_mm;
+  r.contour.z_cam = depth;
+}
+
+void fill_path(const ContourVisionResult& c, const path::PathLog& log, double tangent_sign, std::uint32_t& counter,
+               VisionResult& r) {
+  if (c.logged) {
+    r.path.valid = true;
+    r.path.index = counter++;
+    r.path.x = c.entry.x;
+    r.path.y = c.entry.y;
+    // messages.hpp's convention: the tangent angle, along the direction of travel.
+    r.path.theta = vision::wrap_angle(c.entry.theta + tangent_sign * 1.5707963267948966);
+    r.path.s = c.entry.s;
+  }
+  if (c.matched) r.matched_index = static_cast<std::int32_t>(std::floor(c.match.index) + static_cast<double>(log.dropped()));
+  if (c.feedforward_valid) {
+    r.curvature_valid = true;
+    r.curvature = c.kappa;
+    r.feedforward[kThz] = c.omega_ff;
+    r.feedforward_valid[kThz] = true;
+  }
+}
+
+/// ω1 + ω2 of the latest usable sighting, as the end-effector rate about the task z axis.
+void end_effector_rotation(const ControlContext& ctx, const tff::ControllerOutput& controller, bool use_omega2,
+                           SkillControlOutput& out) {
+  ContourSighting seen;
+  if (ctx.vision != nullptr && ctx.vision_info.usable() && ctx.vision->contour.valid) {
+    seen.valid = true;
+    seen.x_cam_mm = ctx.vision->contour.x_cam;
+    seen.theta_cam = ctx.vision->contour.theta;
+    seen.age_us = ctx.vision_info.age;
+  }
+  ContourControlConfig cfg = g_parameters.contour_control;
+  cfg.depth_mm = ctx.config->camera.contour_depth_mm;
+  cfg.use_omega2 = cfg.use_omega2 && use_omega2;
+  const ContourControlOutput w =
+      contour_rotation(cfg, controller.V_tf_cmd, seen, ctx.T_abs_tf, ctx.T_abs_ee * ctx.config->camera.T_ee_cam);
+  out.ee_rotation = true;
+  out.ee_omega_z = task_z_up(ctx.T_abs_tf) * w.omega_vs;  // about the task z axis
+}
+
+// ---------------- contour following (chapter 6) ----------------
+
+struct ContourVisionState {
+  ContourVision vision;
+  std::uint32_t path_index = 0;
+};
+ContourVisionState g_contour_vision;
+
+void contour_vision_enter(void* s, const VisionContext&) {
+  auto& st = *static_cast<ContourVisionState*>(s);
+  st.vision.reset();
+  st.path_index = 0;
+}
+
+bool contour_vision_process(void* s, const VisionContext& ctx, VisionResult& r) {
+  auto& st = *static_cast<ContourVisionState*>(s);
+  if (!ctx.pose_valid) {
+    r.status = partitions::VisionStatus::no_pose;
+    return true;
+  }
+  st.vision.config = contour_vision_config(ctx);
+  const ContourImageInput in = image_input(ctx);
+  const ContourVisionResult c = st.vision.step(ctx.image, in);
+  fill_contour(c, st.vision.config.depth_mm, r);
+  fill_path(c, st.vision.log(), st.vision.log().tangent_sign, st.path_index, r);
+  if (!c.contour_valid) r.status = partitions::VisionStatus::scan_failed;
+  r.scan_lines = static_cast<std::uint16_t>(st.vision.config.scan.n_lines);
+  r.pixels = static_cast<std::uint32_t>(ctx.image.width()) * static_cast<std::uint32_t>(st.vision.config.scan.n_lines);
+  return true;
+}
+
+void contour_control_finish(void*, const ControlContext& ctx, const tff::ControllerOutput& controller,
+                            SkillControlOutput& out) {
+  end_effector_rotation(ctx, controller, true, out);
+}
+
+const SkillHooks kContourFollowing{
+    "contour_following", nullptr, &g_contour_vision, nullptr, nullptr, contour_control_finish,
+    contour_vision_enter, contour_vision_process, skill_event_name};
+
+// ---------------- corners (chapter 7) ----------------
+
+struct CornerPayload {
+  std::uint32_t corner_id = 0;  ///< increments per detected corner
+  std::uint32_t refine_id = 0;  ///< increments per refinement
+  double turn = 0.0;
+  double theta_before = 0.0;
+  double vertex_x = 0.0, vertex_y = 0.0;
+  double offset_x = 0.0, offset_y = 0.0;
+  bool look_ahead_edge = true;
+};
+
+struct CornerVisionState {
+  CornerVision vision;
+  std::uint32_t path_index = 0;
+  CornerPayload payload{};
+  double prev_ee_angle = 0.0;
+  TimeUs prev_t = -1;
+  double tf_angle_at_detection = 0.0;
+};
+CornerVisionState g_corner_vision;
+
+struct CornerControlState {
+  CornerPlanner planner;
+  std::uint32_t seen_corner = 0, seen_refine = 0;
+  CornerState last_state = CornerState::normal;
+  double v_spec = 0.0;
+};
+CornerControlState g_corner_control;
+
+void corner_vision_enter(void* s, const VisionContext&) {
+  auto& st = *static_cast<CornerVisionState*>(s);
+  st.vision.reset();
+  st.path_index = 0;
+  st.payload = {};
+  st.prev_t = -1;
+}
+
+bool corner_vision_process(void* s, const VisionContext& ctx, VisionResult& r) {
+  auto& st = *static_cast<CornerVisionState*>(s);
+  if (!ctx.pose_valid) {
+    r.status = partitions::VisionStatus::no_pose;
+    return true;
+  }
+  st.vision.contour = contour_vision_config(ctx);
+  st.vision.corner = g_parameters.corner_vision;
+  st.vision.corner.detector.scan = st.vision.contour.scan;
+  const ContourImageInput in = image_input(ctx);
+  // The end effector's rate about abs z from successive poses: a fast turn is not logged (§7.3).
+  const double ee_angle = path::planar_of(ctx.pose.T_abs_ee).theta;
+  double rate = 0.0;
+  if (st.prev_t >= 0 && ctx.exposure_us > st.prev_t)
+    rate = vision::wrap_angle(ee_angle - st.prev_ee_angle) / (1e-6 * static_cast<double>(ctx.exposure_us - st.prev_t));
+  st.prev_ee_angle = ee_angle;
+  st.prev_t = ctx.exposure_us;
+  const bool fast = std::abs(rate) > g_parameters.corner.fast_turn;
+  // The tool has passed the corner once its task frame turned by (nearly) the corner angle.
+  const double tf_angle = path::planar_of(ctx.pose.T_abs_ee * ctx.pose.T_ee_tf).theta;
+  const bool passed = st.vision.corner_pending() &&
+                      std::abs(vision::wrap_angle(tf_angle - st.tf_angle_at_detection)) >=
+                          std::abs(st.payload.turn) - 2.0 * g_parameters.corner.turn_done_tolerance;
+  const CornerVisionResult c = st.vision.step(ctx.image, in, fast, passed);
+  if (c.event.kind == CornerEventKind::detected) {
+    ++st.payload.corner_id;
+    st.tf_angle_at_detection = tf_angle;
+  }
+  if (c.event.kind == CornerEventKind::refined) ++st.payload.refine_id;
+  if (c.event.kind != CornerEventKind::none) {
+    st.payload.turn = c.event.turn;
+    st.payload.theta_before = c.event.theta_before;
+    st.payload.vertex_x = c.event.vertex.x();
+    st.payload.vertex_y = c.event.vertex.y();
+    st.payload.offset_x = c.event.offset_corner.x();
+    st.payload.offset_y = c.event.offset_corner.y();
+  }
+  st.payload.look_ahead_edge = c.look_ahead_edge;
+  fill_contour(c.contour, st.vision.contour.depth_mm, r);
+  fill_path(c.contour, st.vision.pipeline().log(), st.vision.pipeline().log().tangent_sign, st.path_index, r);
+  r.corner_state = static_cast<std::uint8_t>(st.vision.corner_pending() ? 1 : 0);
+  r.corner = Vec2(st.payload.offset_x, st.payload.offset_y);
+  put_payload(r, st.payload);
+  r.scan_lines = static_cast<std::uint16_t>(st.vision.contour.scan.n_lines);
+  r.pixels = static_cast<std::uint32_t>(ctx.image.width()) * r.scan_lines;
+  return true;
+}
+
+void corner_control_enter(void* s, const ControlContext& ctx) {
+  auto& st = *static_cast<CornerControlState*>(s);
+  st.planner.reset();
+  st.planner.config = g_parameters.corner;
+  st.v_spec = ctx.spec != nullptr ? ctx.spec->dir[0].velocity : 0.0;
+  if (st.v_spec > 0.0) st.planner.config.v_normal = st.v_spec;
+  st.planner.config.r_t = ctx.config->tool.radius_mm;
+  st.planner.config.k_tool = ctx.config->tool.compliance_mm_n > 0.0 ? 1.0 / ctx.config->tool.compliance_mm_n : 0.0;
+  st.seen_corner = st.seen_refine = 0;
+  st.last_state = CornerState::normal;
+}
+
+void corner_control_prepare(void* s, const ControlContext& ctx, tff::TaskInputs& inputs, SkillControlOutput& out) {
+  auto& st = *static_cast<CornerControlState*>(s);
+  CornerPlannerInput in;
+  in.dt_s = ctx.dt_s;
+  const Vec3 F_abs = ctx.T_abs_tf.linear() * ctx.W_tf.head<3>();
+  in.tool = path::actual_tool_position(path::planar_of(ctx.T_abs_tf), F_abs.x(), F_abs.y(),
+                                       ctx.config->tool.compliance_mm_n);  // (6.16)
+  in.task_z_up = task_z_up(ctx.T_abs_tf);
+  in.F_y = ctx.W_tf(1);
+  CornerPayload p;
+  if (ctx.vision != nullptr && ctx.vision_info.usable() && get_payload(*ctx.vision, p)) {
+    in.look_ahead_edge = p.look_ahead_edge;
+    if (p.corner_id != st.seen_corner || p.refine_id != st.seen_refine) {
+      in.event.kind = p.corner_id != st.seen_corner ? CornerEventKind::detected : CornerEventKind::refined;
+      in.event.offset_corner = Vec2(p.offset_x, p.offset_y);
+      in.event.vertex = Vec2(p.vertex_x, p.vertex_y);
+      in.event.turn = p.turn;
+      in.event.theta_before = p.theta_before;
+      if (p.corner_id != st.seen_corner) out.add_event(kEventCornerDetected, p.turn);
+      else out.add_event(kEventCornerRefined, 0.0);
+      st.seen_corner = p.corner_id;
+      st.seen_refine = p.refine_id;
+    }
+  }
+  const CornerPlannerOutput o = st.planner.step(in);
+  if (o.state != st.last_state) {
+    out.add_event(kEventCornerState, static_cast<double>(o.state));
+    st.last_state = o.state;
+  }
+  if (st.v_spec != 0.0) out.setpoint_scale(0) = o.v_x / st.v_spec;
+  if (o.override_feedforward) {
+    inputs.feedforward[kThz] = o.omega_ff;
+    inputs.feedforward_valid[kThz] = true;
+  }
+}
+
+const SkillHooks kCornerFollowing{
+    "corner_following", &g_corner_control, &g_corner_vision, corner_control_enter, corner_control_prepare,
+    contour_control_finish, corner_vision_enter, corner_vision_process, skill_event_name};
+
+// ---------------- camera positioning (§8.2, SUBTASK 1.8) ----------------
+
+struct PositioningVisionState {
+  ContourVision vision;
+};
+PositioningVisionState g_positioning_vision;
+
+bool positioning_vision_process(void* s, const VisionContext& ctx, VisionResult& r) {
+  auto& st = *static_cast<PositioningVisionState*>(s);
+  if (!ctx.pose_valid) {
+    r.status = partitions::VisionStatus::no_pose;
+    return true;
+  }
+  st.vision.config = contour_vision_config(ctx);
+  path::PlanarPose coc{};
+  const ContourVisionResult c = st.vision.measure(ctx.image, image_input(ctx), coc);
+  fill_contour(c, st.vision.config.depth_mm, r);
+  if (!c.contour_valid) {
+    r.status = partitions::VisionStatus::scan_failed;
+    return true;
+  }
+  // "y feature distance in camera frame": the camera relative to the contour along the task
+  // y axis, from the contour's offset along the camera x axis.
+  const Pose T_abs_tf = ctx.pose.T_abs_ee * ctx.pose.T_ee_tf;
+  const Mat3 R_tf_cam = T_abs_tf.linear().transpose() * ctx.T_abs_cam.linear();
+  const double ct = std::cos(c.theta_cam), sn = std::sin(c.theta_cam);
+  const Vec3 d_cam = c.x_cam_mm * ct * Vec3(ct, sn, 0.0);  // optical axis → contour line
+  const Vec3 d_tf = R_tf_cam * d_cam;
+  for (int i = 0; i < 3; ++i) {
+    r.feature[i] = -d_tf(i);
+    r.feature_valid[i] = true;
+  }
+  r.feature[kThz] = -(R_tf_cam(2, 2) >= 0.0 ? 1.0 : -1.0) * c.theta_cam;
+  r.feature_valid[kThz] = true;
+  return true;
+}
+
+void positioning_control_finish(void*, const ControlContext& ctx, const tff::ControllerOutput& controller,
+                                SkillControlOutput& out) {
+  end_effector_rotation(ctx, controller, false, out);
+}
+
+const SkillHooks kCameraPositioning{
+    "camera_positioning", nullptr, &g_positioning_vision, nullptr, nullptr, positioning_control_finish,
+    nullptr, positioning_vision_process, skill_event_name};
+
+// ---------------- 3D alignment (chapter 5) ----------------
+
+struct AlignmentPayload {
+  double V_cam[6] = {};
+  std::uint8_t step = 1;
+  bool done = false;
+  bool valid = false;
+};
+
+struct AlignmentVisionState {
+  Alignment alignment;
+};
+AlignmentVisionState g_alignment_vision;
+
+struct AlignmentControlState {
+  std::uint8_t last_step = 0;
+};
+AlignmentControlState g_alignment_control;
+
+void alignment_vision_enter(void* s, const VisionContext& ctx) {
+  auto& st = *static_cast<AlignmentVisionState*>(s);
+  st.alignment.config = g_parameters.alignment;
+  st.alignment.config.camera = sub_image_camera(*ctx.config, ctx.window_u0, ctx.window_v0);
+  st.alignment.reset();
+}
+
+bool alignment_vision_process(void* s, const VisionContext& ctx, VisionResult& r) {
+  auto& st = *static_cast<AlignmentVisionState*>(s);
+  const AlignmentOutput o = st.alignment.step(ctx.image);  // (5.1)-(5.4)
+  AlignmentPayload p;
+  for (int i = 0; i < 6; ++i) p.V_cam[i] = o.V_cam(i);
+  p.step = static_cast<std::uint8_t>(o.step);
+  p.done = o.done;
+  p.valid = o.m.valid;
+  put_payload(r, p);
+  // Features for until-conditions (camera frame = task frame): the remaining errors.
+  if (o.m.valid) {
+    const double mm_per_px = st.alignment.config.camera.mu_p * -o.m.z_m / st.alignment.config.camera.f;
+    r.feature[0] = -o.m.e_x_px * mm_per_px;
+    r.feature[1] = -o.m.e_y_px * mm_per_px;
+    r.feature[2] = o.m.z_m - st.alignment.config.z_d;
+    r.feature[3] = o.m.tilt_x;
+    r.feature[4] = o.m.tilt_y;
+    r.feature[5] = o.m.phi;
+    for (bool& v : r.feature_valid) v = true;
+  }
+  r.corner_state = p.step;
+  r.pixels = static_cast<std::uint32_t>(ctx.image.width()) * static_cast<std::uint32_t>(ctx.image.height());
+  return true;
+}
+
+void alignment_control_enter(void* s, const ControlContext&) { static_cast<AlignmentControlState*>(s)->last_step = 0; }
+
+void alignment_control_finish(void* s, const ControlContext& ctx, const tff::ControllerOutput&, SkillControlOutput& out) {
+  auto& st = *static_cast<AlignmentControlState*>(s);
+  AlignmentPayload p;
+  if (ctx.vision == nullptr || !ctx.vision_info.usable() || !get_payload(*ctx.vision, p) || !p.valid) return;
+  // The task frame is the camera frame (§5.1): the alignment twist adds to the program's.
+  const Pose T_tf_cam = ctx.T_abs_tf.inverse() * ctx.T_abs_ee * ctx.config->camera.T_ee_cam;
+  Twist V_cam;
+  for (int i = 0; i < 6; ++i) V_cam(i) = p.V_cam[i];
+  out.V_tf_add = transform_twist(T_tf_cam, V_cam);
+  if (p.step != st.last_step) {
+    out.add_event(kEventAlignmentStep, p.step);
+    st.last_step = p.step;
+  }
+  if (p.done) out.add_event(kEventAlignmentDone, 1.0);
+}
+
+const SkillHooks kAlignment{
+    "alignment", &g_alignment_control, &g_alignment_vision, alignment_control_enter, nullptr, alignment_control_finish,
+    alignment_vision_enter, alignment_vision_process, skill_event_name};
+
+// ---------------- guarded approach (§8.3) ----------------
+
+struct GuardedPayload {
+  bool visible = false;
+  double distance_mm = 0.0;
+};
+
+bool guarded_vision_process(void*, const VisionContext& ctx, VisionResult& r) {
+  const SkillParameters& p = g_parameters;
+  // The object's edge along the approach line from the probe tip: an ISEF scan of one line.
+  vision::ScanConfig sc = ctx.config->vision.scan;
+  const vision::CameraIntrinsics cam = sub_image_camera(*ctx.config, ctx.window_u0, ctx.window_v0);
+  sc.principal = {cam.c_x, cam.c_y};
+  sc.frame.u_c = p.probe_u;
+  sc.frame.v_c = p.probe_v;
+  // Scan lines across the approach direction, the line frame's a axis along it.
+  sc.frame.angle = std::atan2(p.approach_dir_y, p.approach_dir_x);
+  sc.orient_by_polarity = true;
+  const vision::ContourScan scan = vision::scan_contour(ctx.image, sc);
+  GuardedPayload g;
+  if (scan.ok()) {
+    // Distance along the approach direction from the tip to the edge line (pixels).
+    const double tip_x = p.probe_u - cam.c_x, tip_y = cam.c_y - p.probe_v;
+    const double nx = std::cos(scan.tangent.theta), ny = std::sin(scan.tangent.theta);
+    const double along = p.approach_dir_x * nx + p.approach_dir_y * ny;
+    if (std::abs(along) > 1e-3) {
+      const double px = ((scan.tangent.point_x - tip_x) * nx + (scan.tangent.point_y - tip_y) * ny) / along;
+      const double mm_per_px = p.guarded_mm_per_px > 0.0 ? p.guarded_mm_per_px
+                                                         : cam.mu_p * -ctx.config->camera.contour_depth_mm / cam.f;
+      g.visible = true;
+      g.distance_mm = px * mm_per_px;
+    }
+  }
+  put_payload(r, g);
+  r.scan_lines = static_cast<std::uint16_t>(sc.n_lines);
+  return true;
+}
+
+void guarded_control_finish(void*, const ControlContext& ctx, const tff::ControllerOutput& controller,
+                            SkillControlOutput& out) {
+  if (ctx.spec == nullptr) return;
+  // The shared force + vision direction (a1): replace its vision term by the capped one.
+  for (int i = 0; i < 3; ++i) {
+    const tff::DirectionSpec& d = ctx.spec->dir[i];
+    if (d.type != tff::ControlType::force || !d.shared_vision) continue;
+    GuardedPayload g;
+    const bool have = ctx.vision != nullptr && ctx.vision_info.usable() && get_payload(*ctx.vision, g);
+    GuardedApproachConfig cfg = g_parameters.guarded;
+    cfg.K_f = d.force.gain;
+    cfg.k_inv = d.force.compliance;
+    cfg.F_d = d.force.setpoint;
+    cfg.K_vs = d.vision.gain;
+    const GuardedApproachOutput o = guarded_approach(cfg, ctx.W_tf(i), have && g.visible, g.distance_mm);  // (4.1)
+    out.V_tf_add(i) = o.v_vision - controller.dir[i].vision_term;
+    if (o.capped) out.add_event(kEventVisionCapped, 1.0);
+  }
+}
+
+const SkillHooks kGuardedApproach{
+    "guarded_approach", nullptr, nullptr, nullptr, nullptr, guarded_control_finish,
+    nullptr, guarded_vision_process, skill_event_name};
+
+// ---------------- edge following (§8.4, TASK 5b) ----------------
+
+bool edge_vision_process(void*, const VisionContext& ctx, VisionResult& r) {
+  if (!ctx.pose_valid) {
+    r.status = partitions::VisionStatus::no_pose;
+    return true;
+  }
+  vision::ScanConfig sc = ctx.config->vision.scan;
+  const vision::CameraIntrinsics cam = sub_image_camera(*ctx.config, ctx.window_u0, ctx.window_v0);
+  sc.principal = {cam.c_x, cam.c_y};
+  const vision::ContourScan scan = vision::scan_contour(ctx.image, sc);
+  const double z = ctx.config->camera.contour_depth_mm;
+  const EdgeFeatures f = edge_features(scan, cam, z, g_parameters.edge);  // (6.10)
+  r.contour.valid = f.valid;
+  r.contour.scan = static_cast<std::uint8_t>(scan.status);
+  r.contour.x_p = scan.tangent.x_p;
+  r.contour.theta = scan.tangent.theta;
+  r.contour.z_cam = z;
+  if (!f.valid) {
+    r.status = partitions::VisionStatus::scan_failed;
+    return true;
+  }
+  r.contour.x_cam = vision::contour_offset_mm(cam, scan.tangent.x_p, z);
+  // The lateral camera's x axis and the task frame's y axis: map through the mounting.
+  const Pose T_abs_tf = ctx.pose.T_abs_ee * ctx.pose.T_ee_tf;
+  const Mat3 R_tf_cam = T_abs_tf.linear().transpose() * ctx.T_abs_cam.linear();
+  const double sy = R_tf_cam(1, 0) >= 0.0 ? 1.0 : -1.0;  // task y along ± camera x
+  const double sz = R_tf_cam(2, 2) >= 0.0 ? 1.0 : -1.0;  // task z along ± camera z
+  r.feature[1] = sy * f.distance_mm;
+  r.feature_valid[1] = true;
+  r.feature[kThz] = sz * f.angle;
+  r.feature_valid[kThz] = true;
+  return true;
+}
+
+const SkillHooks kEdgeFollowing{
+    "edge_following", nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, edge_vision_process, skill_event_name};
+
+}  // namespace
+
+SkillParameters& skill_parameters() { return g_parameters; }
+
+const char* skill_event_name(std::uint16_t code) {
+  switch (code) {
+    case kEventCornerDetected: return "corner_detected";
+    case kEventCornerRefined: return "corner_refined";
+    case kEventCornerState: return "corner_state";
+    case kEventAlignmentStep: return "alignment_step";
+    case kEventAlignmentDone: return "alignment_done";
+    case kEventVisionCapped: return "vision_capped";
+    default: return "unknown";
+  }
+}
+
+const partitions::SkillHooks* find_skill(partitions::SkillId id) {
+  switch (id) {
+    case SkillId::contour_following: return &kContourFollowing;
+    case SkillId::corner_following: return &kCornerFollowing;
+    case SkillId::alignment: return &kAlignment;
+    case SkillId::guarded_approach: return &kGuardedApproach;
+    case SkillId::edge_following: return &kEdgeFollowing;
+    case SkillId::camera_positioning: return &kCameraPositioning;
+    default: return nullptr;
+  }
+}
+
+}  // namespace visforce::skills

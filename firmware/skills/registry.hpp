@@ -1,0 +1,71 @@
+#pragma once
+// The skills compiled into this firmware, as the partitions' skill registry sees them
+// (partitions/skill_hooks.hpp picks this header up with __has_include), and the skills'
+// parameters.
+//
+// Layering: the hook adapters (hooks.cpp) are the one place where skills/ sees the partitions'
+// interface types (SkillHooks, contexts, VisionResult); they use those types only, never a
+// partitions function, so visforce_skills does not link against visforce_partitions. This
+// header forward-declares what it names so that it compiles alone.
+
+#include <cstdint>
+
+#include "skills/alignment.hpp"
+#include "skills/contour_following.hpp"
+#include "skills/corner.hpp"
+#include "skills/edge_features.hpp"
+#include "skills/guarded_approach.hpp"
+
+namespace visforce::partitions {
+struct SkillHooks;
+enum class SkillId : std::uint8_t;
+}  // namespace visforce::partitions
+
+namespace visforce::skills {
+
+/// The hooks of a skill, or null when this firmware does not have it.
+const partitions::SkillHooks* find_skill(partitions::SkillId id);
+
+/// Parameters of the skills that the firmware configuration (partitions::FirmwareConfig) does
+/// not carry: gains and thresholds of the skill layer. Defaults are the book's (docs/skills.md);
+/// a scenario's firmware section may set them before the partitions start (skill_parameters()).
+struct SkillParameters {
+  // contour following (chapter 6)
+  ContourControlConfig contour_control{};  ///< K_vs of (6.4), ω clamp, ω2 on/off
+  int curvature_m = 9;                     ///< m of (6.19)
+  vision::CurvatureConfig curvature{};
+  bool compliance_in_feedforward = true;   ///< (6.21)
+  double max_log_x_cam_mm = 5.0;
+  // corners (chapter 7)
+  CornerPlannerConfig corner{};
+  CornerVisionConfig corner_vision{};
+  // 3D alignment (chapter 5)
+  AlignmentConfig alignment{};
+  // guarded approach (§8.3)
+  GuardedApproachConfig guarded{};
+  /// Where the probe tip appears in the grabbed sub-image (pixels) and the image direction of
+  /// the approach (unit, image-plane x right / y up): the distance is measured from the tip to
+  /// the object's edge along it.
+  double probe_u = 64.0, probe_v = 100.0;
+  double approach_dir_x = 0.0, approach_dir_y = 1.0;
+  double guarded_mm_per_px = 0.0;  ///< ≤ 0: from the contour depth (3.22)
+  // edge following (§8.4)
+  EdgeFeatureConfig edge{};
+};
+
+/// The parameters in effect (static storage). Set them before the partitions start; the hooks
+/// read them at subtask entry.
+SkillParameters& skill_parameters();
+
+/// Skill event codes (SkillControlOutput::events).
+enum SkillEventCode : std::uint16_t {
+  kEventCornerDetected = 1,  ///< value: the corner angle (rad)
+  kEventCornerRefined = 2,   ///< value: shift of the offset corner (mm)
+  kEventCornerState = 3,     ///< value: the new CornerState
+  kEventAlignmentStep = 4,   ///< value: the new AlignmentStep
+  kEventAlignmentDone = 5,
+  kEventVisionCapped = 6,    ///< guarded approach: value 1 when the vision part is at its cap
+};
+const char* skill_event_name(std::uint16_t code);
+
+}  // namespace visforce::skills
