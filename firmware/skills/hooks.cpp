@@ -110,9 +110,33 @@ void fill_path(const ContourVisionResult& c, const path::PathLog& log, double ta
   }
 }
 
+/// The task/end-effector relation across consecutive subtasks of the same variable-relation
+/// skill: the partition re-seats T_ee_tf at every subtask entry, but a contour being followed
+/// must keep its tangent task frame (the end effector has turned under it).
+struct RelationCarry {
+  bool have = false;
+  TimeUs last_now_us = -1;
+  Pose next_T_ee_tf = Pose::Identity();  ///< the relation the partition will hold next cycle
+};
+
+/// Rotation of T about its own z axis (the partition's update of a variable relation).
+Pose turned_about_z(const Pose& T, double angle) {
+  Pose out = T;
+  out.linear() = T.linear() * rot_z(angle);
+  return out;
+}
+
 /// ω1 + ω2 of the latest usable sighting, as the end-effector rate about the task z axis.
-void end_effector_rotation(const ControlContext& ctx, const tff::ControllerOutput& controller, bool use_omega2,
-                           SkillControlOutput& out) {
+void end_effector_rotation(RelationCarry& carry, const ControlContext& ctx, const tff::ControllerOutput& controller,
+                           bool use_omega2, SkillControlOutput& out) {
+  Pose T_ee_tf = ctx.T_ee_tf;
+  const bool continuing = ctx.entered && carry.have && ctx.now_us - carry.last_now_us <= static_cast<TimeUs>(1.5e6 * ctx.dt_s);
+  if (continuing) {
+    T_ee_tf = carry.next_T_ee_tf;
+    out.set_relation = true;
+    out.T_ee_tf = T_ee_tf;
+  }
+  const Pose T_abs_tf = ctx.T_abs_ee * T_ee_tf;
   ContourSighting seen;
   if (ctx.vision != nullptr && ctx.vision_info.usable() && ctx.vision->contour.valid) {
     seen.valid = true;
@@ -124,9 +148,15 @@ void end_effector_rotation(const ControlContext& ctx, const tff::ControllerOutpu
   cfg.depth_mm = ctx.config->camera.contour_depth_mm;
   cfg.use_omega2 = cfg.use_omega2 && use_omega2;
   const ContourControlOutput w =
-      contour_rotation(cfg, controller.V_tf_cmd, seen, ctx.T_abs_tf, ctx.T_abs_ee * ctx.config->camera.T_ee_cam);
+      contour_rotation(cfg, controller.V_tf_cmd, seen, T_abs_tf, ctx.T_abs_ee * ctx.config->camera.T_ee_cam);
   out.ee_rotation = true;
-  out.ee_omega_z = task_z_up(ctx.T_abs_tf) * w.omega_vs;  // about the task z axis
+  out.ee_omega_z = task_z_up(T_abs_tf) * w.omega_vs;  // about the task z axis
+  // What the partition will make of the relation (control_partition.cpp: the task frame turns
+  // relative to the end effector by its own θz rate minus the end effector's).
+  const double rate = controller.V_tf_cmd(5) + out.V_tf_add(5) - out.ee_omega_z;
+  carry.next_T_ee_tf = turned_about_z(T_ee_tf, rate * ctx.dt_s);
+  carry.have = true;
+  carry.last_now_us = ctx.now_us;
 }
 
 // ---------------- contour following (chapter 6) ----------------
@@ -134,11 +164,21 @@ void end_effector_rotation(const ControlContext& ctx, const tff::ControllerOutpu
 struct ContourVisionState {
   ContourVision vision;
   std::uint32_t path_index = 0;
+  TimeUs last_exposure_us = -1;
 };
 ContourVisionState g_contour_vision;
 
-void contour_vision_enter(void* s, const VisionContext&) {
+/// Two subtasks in a row that follow the same contour (a lead-in, a change of speed) share the
+/// path log: it is kept when this skill processed the previous image too (no gap of more than
+/// two vision periods), and cleared otherwise.
+bool continues_previous(TimeUs last_exposure_us, const VisionContext& ctx) {
+  const double period_us = ctx.config->vision.rate_hz > 0.0 ? 1e6 / ctx.config->vision.rate_hz : 40'000.0;
+  return last_exposure_us >= 0 && static_cast<double>(ctx.exposure_us - last_exposure_us) <= 2.5 * period_us;
+}
+
+void contour_vision_enter(void* s, const VisionContext& ctx) {
   auto& st = *static_cast<ContourVisionState*>(s);
+  if (continues_previous(st.last_exposure_us, ctx)) return;
   st.vision.reset();
   st.path_index = 0;
 }
@@ -150,6 +190,7 @@ bool contour_vision_process(void* s, const VisionContext& ctx, VisionResult& r) 
     return true;
   }
   st.vision.config = contour_vision_config(ctx);
+  st.last_exposure_us = ctx.exposure_us;
   const ContourImageInput in = image_input(ctx);
   const ContourVisionResult c = st.vision.step(ctx.image, in);
   fill_contour(c, st.vision.config.depth_mm, r);
@@ -160,13 +201,15 @@ bool contour_vision_process(void* s, const VisionContext& ctx, VisionResult& r) 
   return true;
 }
 
-void contour_control_finish(void*, const ControlContext& ctx, const tff::ControllerOutput& controller,
+RelationCarry g_contour_relation;
+
+void contour_control_finish(void* s, const ControlContext& ctx, const tff::ControllerOutput& controller,
                             SkillControlOutput& out) {
-  end_effector_rotation(ctx, controller, true, out);
+  end_effector_rotation(*static_cast<RelationCarry*>(s), ctx, controller, true, out);
 }
 
 const SkillHooks kContourFollowing{
-    "contour_following", nullptr, &g_contour_vision, nullptr, nullptr, contour_control_finish,
+    "contour_following", &g_contour_relation, &g_contour_vision, nullptr, nullptr, contour_control_finish,
     contour_vision_enter, contour_vision_process, skill_event_name};
 
 // ---------------- corners (chapter 7) ----------------
@@ -192,6 +235,7 @@ struct CornerVisionState {
 CornerVisionState g_corner_vision;
 
 struct CornerControlState {
+  RelationCarry carry;
   CornerPlanner planner;
   std::uint32_t seen_corner = 0, seen_refine = 0;
   CornerState last_state = CornerState::normal;
@@ -303,9 +347,14 @@ void corner_control_prepare(void* s, const ControlContext& ctx, tff::TaskInputs&
   }
 }
 
+void corner_control_finish(void* s, const ControlContext& ctx, const tff::ControllerOutput& controller,
+                           SkillControlOutput& out) {
+  end_effector_rotation(static_cast<CornerControlState*>(s)->carry, ctx, controller, true, out);
+}
+
 const SkillHooks kCornerFollowing{
     "corner_following", &g_corner_control, &g_corner_vision, corner_control_enter, corner_control_prepare,
-    contour_control_finish, corner_vision_enter, corner_vision_process, skill_event_name};
+    corner_control_finish, corner_vision_enter, corner_vision_process, skill_event_name};
 
 // ---------------- camera positioning (§8.2, SUBTASK 1.8) ----------------
 
@@ -344,13 +393,15 @@ bool positioning_vision_process(void* s, const VisionContext& ctx, VisionResult&
   return true;
 }
 
-void positioning_control_finish(void*, const ControlContext& ctx, const tff::ControllerOutput& controller,
+RelationCarry g_positioning_relation;
+
+void positioning_control_finish(void* s, const ControlContext& ctx, const tff::ControllerOutput& controller,
                                 SkillControlOutput& out) {
-  end_effector_rotation(ctx, controller, false, out);
+  end_effector_rotation(*static_cast<RelationCarry*>(s), ctx, controller, false, out);
 }
 
 const SkillHooks kCameraPositioning{
-    "camera_positioning", nullptr, &g_positioning_vision, nullptr, nullptr, positioning_control_finish,
+    "camera_positioning", &g_positioning_relation, &g_positioning_vision, nullptr, nullptr, positioning_control_finish,
     nullptr, positioning_vision_process, skill_event_name};
 
 // ---------------- 3D alignment (chapter 5) ----------------
