@@ -278,7 +278,9 @@ void ControlPartition::run_program(TimeUs now) {
   qd_cmd_ = joint_cmd_.qdot;
   V_tf_cmd_ = V;
   if (relative_rate != 0.0) {
-    const double angle = relative_rate * static_cast<double>(period_us_) * 1e-6;
+    // The joint solve may scale the whole twist down (velocity limits): the relation turns
+    // by what the robot does, not by what was asked.
+    const double angle = relative_rate * joint_cmd_.scale * static_cast<double>(period_us_) * 1e-6;
     T_ee_tf_ = turn_about_z(T_ee_tf_, angle);
     tf_rel_angle_ += angle;
   }
