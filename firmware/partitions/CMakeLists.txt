@@ -8,3 +8,9 @@ visforce_firmware_module(visforce_partitions
     vision_partition.cpp
   DEPENDS visforce_core visforce_rt visforce_robot visforce_force visforce_vision visforce_tff
           visforce_skills visforce_hal_interfaces visforce_hal_kuka361 visforce_hal_schunk)
+
+# skill_registry.cpp includes skills/registry.hpp when it exists (__has_include), which a
+# compiler's dependency file cannot record while the header is missing: rebuild it whenever the
+# set of skills headers changes.
+file(GLOB _vf_skills_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/firmware/skills/*.hpp)
+set_source_files_properties(skill_registry.cpp PROPERTIES OBJECT_DEPENDS "${_vf_skills_headers}")

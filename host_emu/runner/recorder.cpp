@@ -246,7 +246,8 @@ void Recorder::on_vision(const VisionRecord& rec) {
   vision_ << l;
   if (r.path.valid) {
     ++stats_.path_entries;
-    logged_path_.emplace_back(r.path.x, r.path.y);
+    // The match compares the main subtask's tool path with what was logged for it.
+    if (r.subtask == f_.main_subtask) logged_path_.emplace_back(r.path.x, r.path.y);
     l.clear();
     num(l, r.path.index);
     sep(l), num(l, r.path.s, 3);
