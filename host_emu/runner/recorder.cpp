@@ -317,15 +317,13 @@ void Recorder::drain() {
 void Recorder::match_paths() {
   if (logged_path_.size() < 2 || tool_corrected_.empty()) return;
   double sum2 = 0.0;
-  std::size_t j = 0;
+  const std::size_t m = logged_path_.size();
   for (const Vec2& p : tool_corrected_) {
-    // Nearest segment, searched around the previous one (both paths advance together).
+    // The nearest segment of the log (all of them: a log need not be in path order).
     double best = 1e300;
-    std::size_t best_j = j;
+    std::size_t best_j = 0;
     double best_u = 0.0;
-    const std::size_t lo = j > 50 ? j - 50 : 0;
-    const std::size_t hi = std::min(logged_path_.size() - 1, j + 400);
-    for (std::size_t k = lo; k < hi; ++k) {
+    for (std::size_t k = 0; k + 1 < m; ++k) {
       // A segment much longer than the spacing of consecutive images is a gap in the log.
       if ((logged_path_[k + 1] - logged_path_[k]).norm() > kMaxMatchSegmentMm) continue;
       double u = 0.0;
@@ -336,10 +334,15 @@ void Recorder::match_paths() {
         best_u = u;
       }
     }
-    // Only where the logged path covers the tool: not before its first or after its last entry.
-    const bool inside = !(best_j == 0 && best_u < 0.0) && !(best_j + 2 == logged_path_.size() && best_u > 1.0);
-    if (best < 1e299) j = best_j;
-    if (!inside || best > 1e299) continue;
+    // Only where the logged path covers the tool: the foot inside the segment, or on a joint
+    // with a connected neighbour (not beyond an end of the log or of a piece between gaps).
+    if (best > 1e299) continue;
+    auto connected = [&](std::size_t k) {
+      return k + 1 < m && (logged_path_[k + 1] - logged_path_[k]).norm() <= kMaxMatchSegmentMm;
+    };
+    const bool inside = (best_u > 0.0 && best_u < 1.0) || (best_u <= 0.0 && best_j > 0 && connected(best_j - 1)) ||
+                        (best_u >= 1.0 && connected(best_j + 1));
+    if (!inside) continue;
     ++stats_.match_samples;
     stats_.match_max = std::max(stats_.match_max, best);
     sum2 += best * best;
