@@ -126,6 +126,11 @@ void apply_task_override(tff::SubtaskSpec& spec, const std::string& key, const s
           "' (velocity, force, gain, force_gain, vision_gain, compliance, feature, min_speed, min_force, feedforward)");
     }
   }
+  for (const tff::DirectionSpec& d : spec.dir) {
+    if (!(d.force.gain >= 0.0) || !(d.vision.gain >= 0.0) || !(d.tracking.gain >= 0.0) || !(d.force.compliance >= 0.0)) {
+      bad("gains and compliances must be positive");
+    }
+  }
   const tff::SpecCheck check = tff::validate(spec);
   if (!check.ok()) bad(std::string("the edited subtask is invalid: ") + tff::to_string(check.error));
 }

@@ -1,0 +1,56 @@
+#pragma once
+// Helpers of the emulator tests: the source tree, scenario paths, temporary run directories,
+// reading a run's files.
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace visforce::test {
+
+inline std::string source_dir() {
+  const char* s = std::getenv("VISFORCE_SOURCE_DIR");
+  return s != nullptr ? s : ".";
+}
+
+inline std::string scenario_path(const std::string& name) {
+  return source_dir() + "/host_emu/scenarios/" + name + ".toml";
+}
+
+inline std::vector<std::string> all_scenarios() {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(source_dir() + "/host_emu/scenarios")) {
+    if (e.path().extension() == ".toml") names.push_back(e.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// A fresh directory under the system's temporary directory.
+inline std::string temp_run_dir(const std::string& tag) {
+  static int counter = 0;
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("visforce_emu_test_" + std::to_string(::getpid()) + "_" + tag + "_" + std::to_string(counter++));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+inline std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+}  // namespace visforce::test
