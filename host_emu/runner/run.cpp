@@ -19,6 +19,7 @@
 #include "runner/emu_hal.hpp"
 #include "runner/firmware_setup.hpp"
 #include "runner/recorder.hpp"
+#include "runner/skill_settings.hpp"
 #include "runner/start_pose.hpp"
 #include "runner/world.hpp"
 
@@ -73,6 +74,7 @@ class Emulation {
                           " mm) has no joint solution inside the joint ranges");
     }
     q0_ = ik.q;
+    apply_skill_settings(s.firmware.skills, s.file);
     world_ = std::make_unique<World>(s, q0_);
     dev_ = std::make_unique<EmuDevices>(s, *world_);
     setup_ = make_firmware_setup(s, world_->window(), start_contour_depth(s, *world_));

@@ -1,10 +1,14 @@
 #include "runner/scenario.hpp"
 
+#include <algorithm>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 
 #include <toml++/toml.h>
+
+#include "runner/skill_settings.hpp"
 
 namespace visforce::emu {
 
@@ -464,6 +468,29 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   r.string("firmware.vision.object_side", f.object_side);
   r.boolean("firmware.vision.always_scan_contour", f.always_scan_contour);
   r.boolean("firmware.vision.tls", f.tls);
+  if (const toml::table* sk = r.table("firmware.skills")) {
+    std::function<void(const toml::table&, const std::string&)> flatten = [&](const toml::table& t, const std::string& pre) {
+      for (auto&& [k, v] : t) {
+        const std::string key = pre.empty() ? std::string(k.str()) : pre + "." + std::string(k.str());
+        if (const toml::table* sub = v.as_table()) {
+          flatten(*sub, key);
+        } else if (auto b = v.value_exact<bool>()) {
+          f.skills.emplace_back(key, *b ? 1.0 : 0.0);
+        } else if (auto d = v.value<double>()) {
+          f.skills.emplace_back(key, *d);
+        } else {
+          r.fail("firmware.skills." + key, "expected a number or true/false");
+        }
+      }
+    };
+    flatten(*sk, "");
+    const std::vector<std::string> skill_keys = skill_setting_keys();
+    for (const auto& kv : f.skills) {
+      if (std::find(skill_keys.begin(), skill_keys.end(), kv.first) == skill_keys.end()) {
+        throw ScenarioError(origin + ": unknown key 'firmware.skills." + kv.first + "' (skill parameters: docs/user-guide.md)");
+      }
+    }
+  }
   if (f.polarity != "dark_to_bright" && f.polarity != "bright_to_dark" && f.polarity != "either") {
     r.fail("firmware.vision.polarity", "expected dark_to_bright, bright_to_dark or either");
   }

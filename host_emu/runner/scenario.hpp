@@ -127,6 +127,9 @@ struct FirmwareSpec {
   std::string object_side = "left";         ///< left | right (of the contour in the image)
   bool always_scan_contour = false;
   bool tls = true;
+  /// [firmware.skills]: the skill layer's parameters by dotted key (skill_settings.hpp);
+  /// booleans as 0/1.
+  std::vector<std::pair<std::string, double>> skills;
 };
 
 struct RunnerSpec {

@@ -11,7 +11,9 @@
 
 #include "runner/firmware_setup.hpp"
 #include "runner/scenario.hpp"
+#include "runner/skill_settings.hpp"
 #include "runner_test_util.hpp"
+#include "skills/registry.hpp"
 
 namespace visforce::test {
 namespace {
@@ -136,6 +138,23 @@ TEST(ScenarioLoader, TheBooksSineTaskAt75) {
   const emu::FirmwareSetup f = emu::make_firmware_setup(s, emu::ImageWindow{}, -200.0);
   EXPECT_EQ(f.main_title, "EXAMPLE: Planar contour following");
   EXPECT_EQ(f.program->subtasks[f.main_subtask].dir[0].velocity, 75.0);
+}
+
+TEST(ScenarioLoader, SkillParameters) {
+  const emu::Scenario s = emu::parse_scenario(
+      std::string(kMinimal) + "\n[firmware.skills]\ncurvature_m = 11\ncompliance_in_feedforward = false\n"
+                              "[firmware.skills.corner]\nv_corner = 7.5\n",
+      "t");
+  ASSERT_EQ(s.firmware.skills.size(), 3u);
+  emu::apply_skill_settings(s.firmware.skills, "t");
+  EXPECT_EQ(skills::skill_parameters().curvature_m, 11);
+  EXPECT_FALSE(skills::skill_parameters().compliance_in_feedforward);
+  EXPECT_EQ(skills::skill_parameters().corner.v_corner, 7.5);
+  emu::apply_skill_settings({}, "t");  // back to the defaults
+  EXPECT_EQ(skills::skill_parameters().curvature_m, skills::SkillParameters{}.curvature_m);
+  EXPECT_NE(error_of(std::string(kMinimal) + "\n[firmware.skills]\ncorner.v_cornr = 1\n").find("firmware.skills.corner.v_cornr"),
+            std::string::npos);
+  EXPECT_GT(emu::skill_setting_keys().size(), 40u);
 }
 
 TEST(ScenarioLoader, BadProgramsReportTheirPosition) {
