@@ -72,17 +72,25 @@ void World::set_powered(bool powered) {
 }
 
 void World::advance_to(TimeUs t_us) {
-  while (state_.t_us < t_us) {
-    const TimeUs step_us = static_cast<TimeUs>(std::llround(step_s_ * 1e6));
-    const TimeUs next = std::min(t_us, state_.t_us + step_us);
-    servo_.advance(static_cast<double>(next - state_.t_us) * 1e-6);
-    state_.t_us = next;
-    update_state();
+  // The servos integrate to any time; the kinematics, the contact and the sensor load are
+  // evaluated on the physics grid (every step_s), which is the world's integration rate. An
+  // event between two grid points sees the joints at its own time and the contact of the grid
+  // point before it.
+  const TimeUs step_us = static_cast<TimeUs>(std::llround(step_s_ * 1e6));
+  while (servo_time_us_ < t_us) {
+    const TimeUs grid = (servo_time_us_ / step_us + 1) * step_us;
+    const TimeUs next = std::min(t_us, grid);
+    servo_.advance(static_cast<double>(next - servo_time_us_) * 1e-6);
+    servo_time_us_ = next;
+    if (next == grid) update_state();
   }
+  state_.t_us = t_us;
+  state_.q_motor = servo_.q_motor();
 }
 
 void World::update_state() {
   WorldState& w = state_;
+  w.t_us = servo_time_us_;
   w.q_link = servo_.q();
   w.q_motor = servo_.q_motor();
   w.qd = servo_.qd_link();

@@ -42,7 +42,7 @@ class World {
   /// Builds the plant of `s` with the robot at q0 (controller joints, truth).
   World(const Scenario& s, const JointVec& q0);
 
-  /// Integrates to `t_us` in steps of at most the physics period, the contact after each.
+  /// Integrates the servos to `t_us`; kinematics, contact and sensor load on the physics grid.
   void advance_to(TimeUs t_us);
   /// Joint-velocity command (controller joints, rad/s), from now on (zero-order hold).
   void command(const JointVec& qd);
@@ -91,6 +91,7 @@ class World {
   JointVec command_ = JointVec::Zero();
   bool powered_ = false;
   double step_s_ = 0.001;
+  TimeUs servo_time_us_ = 0;
   WorldState state_{};
 };
 
