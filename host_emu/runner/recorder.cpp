@@ -101,7 +101,7 @@ Recorder::Recorder(const std::string& dir, const Scenario& s, const FirmwareSetu
   vision_ << h;
   path_ << "index,s_mm,x_mm,y_mm,theta_rad,t_exp_s\n";
   world_ << "t_s,tool_x_mm,tool_y_mm,tool_z_mm,tool_nom_x_mm,tool_nom_y_mm,cam_x_mm,cam_y_mm,cam_z_mm,axis_x_mm,"
-            "axis_y_mm,Fx_abs,Fy_abs,Fz_abs,Fn,Ft,lateral,vertical,path_err_mm,contact_s_mm,powered\n";
+            "axis_y_mm,Fx_abs,Fy_abs,Fz_abs,Fn,Ft,lateral,vertical,path_err_mm,contact_s_mm,kappa_path,powered\n";
 }
 
 void Recorder::on_control(const ControlRecord& r) {
@@ -290,6 +290,7 @@ void Recorder::on_world(const WorldRecord& w) {
   sep(l), num(l, w.vertical ? 1 : 0);
   sep(l), num(l, w.path_error_mm, 3);
   sep(l), num(l, w.contact_s, 2);
+  sep(l), num(l, w.kappa_path, 6);
   sep(l), num(l, w.powered ? 1 : 0);
   l += '\n';
   world_ << l;

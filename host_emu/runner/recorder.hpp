@@ -32,6 +32,7 @@ struct WorldRecord {
   double tangential_force = 0.0;
   double path_error_mm = 0.0;        ///< actual tool centre off the true offset path
   double contact_s = 0.0;            ///< arc length of the contact point on the outline
+  double kappa_path = 0.0;           ///< curvature of the true tool-centre path there (1/mm)
   bool lateral = false;
   bool vertical = false;
   bool powered = false;

@@ -143,6 +143,11 @@ class Emulation {
     r.vertical = w.contact.vertical;
     r.path_error_mm = world_->path_error_mm(r.tool);
     r.contact_s = w.contact.planar.contact.s;
+    // The tool-centre path is the outline offset by r_t: κ_path = κ / (1 + r_t κ) (0 at a
+    // vertex, where the path is an arc of radius r_t: κ = 1/r_t).
+    const double k = w.contact.planar.contact.curvature;
+    const double rt = s_.tool.contact.radius;
+    r.kappa_path = !w.contact.lateral ? 0.0 : (std::isfinite(k) ? k / (1.0 + rt * k) : (k > 0.0 ? 1.0 / rt : 0.0));
     r.powered = w.powered;
     rec_->world_ring().push(r, t);
   }

@@ -181,21 +181,45 @@ def main() -> int:
     # ---- curvature / feedforward ----
     has_kappa = any(isinstance(k, float) and not math.isnan(k) for k in vision.get("kappa", []))
     has_ff = any(isinstance(k, float) and not math.isnan(k) for k in control.get("ff_thz", []))
-    if has_kappa or has_ff:
-        fig, ax = plt.subplots(figsize=(9, 3.5))
+    if (has_kappa or has_ff) and sel:
+        fig, (ax, axf) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+        s0 = control["rel_mm"][sel[0]]
+        t_sel = [control["t_s"][i] for i in sel]
+        s_sel = [control["rel_mm"][i] - s0 for i in sel]
+
+        def arc_at(t: float) -> float:
+            # the tool's arc length at time t (the control records of the main subtask)
+            if t < t_sel[0] or t > t_sel[-1]:
+                return math.nan
+            lo, hi = 0, len(t_sel) - 1
+            while hi - lo > 1:
+                mid = (lo + hi) // 2
+                if t_sel[mid] <= t:
+                    lo = mid
+                else:
+                    hi = mid
+            return s_sel[lo]
+
+        if world.get("kappa_path"):
+            tw = {round(t, 4): j for j, t in enumerate(world["t_s"])}
+            kt = [world["kappa_path"][tw[round(t, 4)]] if round(t, 4) in tw else math.nan for t in t_sel]
+            ax.plot(s_sel, kt, lw=1.0, color="k", label="true κ of the tool path (plant)")
+            vx = [control["vx_cmd"][i] for i in sel]
+            axf.plot(s_sel, [-k * v for k, v in zip(kt, vx)], lw=1.0, color="k", label="ideal: −κ·v (6.18)")
         if has_kappa:
-            ax.plot(vision["path_s_mm"], vision["kappa"], ".", ms=2, label="κ (vision, (6.19))")
-        if has_ff and sel:
-            s0 = control["rel_mm"][sel[0]]
-            ax2 = ax.twinx()
-            ax2.plot([control["rel_mm"][i] - s0 for i in sel], [control["ff_thz"][i] for i in sel], lw=0.8,
-                     color="tab:orange", label="θz feedforward (rad/s)")
-            ax2.set_ylabel("rad/s")
-            ax2.legend(fontsize=7, loc="lower right")
-        ax.set_xlabel("arc length (mm)")
-        ax.set_ylabel("1/mm")
-        ax.legend(fontsize=7, loc="upper right")
-        ax.set_title("curvature and feedforward (Fig. 6.11 bottom, Fig. C.1)", fontsize=8)
+            ks = [(arc_at(vision["t_done_s"][j]), vision["kappa"][j]) for j in range(len(vision["kappa"]))
+                  if isinstance(vision["kappa"][j], float) and not math.isnan(vision["kappa"][j])]
+            ax.plot([a for a, _ in ks], [k for _, k in ks], ".", ms=2, color="tab:blue",
+                    label="κ at the matched entry (vision, (6.19)), at the tool's arc length when published")
+        if has_ff:
+            axf.plot(s_sel, [control["ff_thz"][i] for i in sel], lw=0.8, color="tab:orange",
+                     label="θz feedforward used by the control partition")
+        ax.set_ylabel("κ (1/mm)")
+        ax.legend(fontsize=7)
+        ax.set_title("curvature (Fig. C.1) and feedforward (Fig. 6.11 bottom) vs the tool's arc length", fontsize=8)
+        axf.set_ylabel("ω_ff (rad/s)")
+        axf.set_xlabel("arc length (mm)")
+        axf.legend(fontsize=7)
         fig.tight_layout()
         fig.savefig(run / "curvature.png", dpi=110)
         plt.close(fig)
