@@ -152,6 +152,39 @@ class Emulation {
     rec_->world_ring().push(r, t);
   }
 
+  // The camera's events up to t (both schedulers): the first field's pose, a frame complete in
+  // the grabber, the next frame rendered once the grabber has a buffer for it.
+  struct CameraState {
+    std::int64_t field_k = 0, render_k = 0, complete_k = 0;
+    Pose first_field_pose = Pose::Identity();
+  };
+  void service_camera(TimeUs t, CameraState& c) {
+    const bool interlaced = s_.camera.interlace;
+    while (interlaced && exposure(c.field_k) - field_half_us_ <= t) {
+      c.first_field_pose = world_->state().T_abs_cam;
+      ++c.field_k;
+    }
+    const ImageWindow& w = world_->window();
+    if (c.complete_k < c.render_k && exposure(c.complete_k) + grab_us_ <= t) {
+      dev_->frames().complete_grab(exposure(c.complete_k), static_cast<std::uint16_t>(w.width),
+                                   static_cast<std::uint16_t>(w.height), static_cast<std::uint32_t>(w.width));
+      ++c.complete_k;
+    }
+    if (c.render_k == c.complete_k && exposure(c.render_k) + (interlaced ? field_half_us_ : 0) <= t) {
+      const Pose now_pose = world_->state().T_abs_cam;
+      world_->render(dev_->frames().grab_target(), w.width, interlaced ? c.first_field_pose : now_pose, now_pose,
+                     interlaced);
+      ++c.render_k;
+    }
+  }
+  TimeUs next_camera_event(const CameraState& c) const {
+    TimeUs next = INT64_MAX;
+    if (s_.camera.interlace) next = std::min(next, exposure(c.field_k) - field_half_us_);
+    if (c.complete_k < c.render_k) next = std::min(next, exposure(c.complete_k) + grab_us_);
+    if (c.render_k == c.complete_k) next = std::min(next, exposure(c.render_k) + (s_.camera.interlace ? field_half_us_ : 0));
+    return next;
+  }
+
   bool terminal(const partitions::ControlStatus& st) const {
     return st.phase == ControlPhase::finished || st.phase == ControlPhase::stopped || st.phase == ControlPhase::error;
   }
@@ -173,10 +206,9 @@ class Emulation {
     const auto wall0 = Clock::now();
     TimeUs t = 0;
     TimeUs next_tick = 0, next_control = 0, apply_at = -1;
-    std::int64_t render_k = 0, complete_k = 0, vision_k = 0, field_k = 0;
+    std::int64_t vision_k = 0;
+    CameraState cam;
     const bool camera = world_->has_camera();
-    const bool interlaced = s_.camera.interlace;
-    Pose first_field_pose = Pose::Identity();
     TimeUs end_at = end_limit;
     bool ending = false;
     dev_->clock().set(0);
@@ -185,12 +217,7 @@ class Emulation {
       TimeUs next = std::min(next_tick, next_control);
       if (apply_at >= 0) next = std::min(next, apply_at);
       next = std::min(next, dev_->next_can_event());
-      if (camera) {
-        if (interlaced) next = std::min(next, exposure(field_k) - field_half_us_);
-        if (complete_k < render_k) next = std::min(next, exposure(complete_k) + grab_us_);
-        if (render_k == complete_k) next = std::min(next, exposure(render_k) + (interlaced ? field_half_us_ : 0));
-        next = std::min(next, vision_time(vision_k));
-      }
+      if (camera) next = std::min({next, next_camera_event(cam), vision_time(vision_k)});
       t = std::max(next, t);
       if (t > end_at) break;
       dev_->clock().set(t);
@@ -200,22 +227,7 @@ class Emulation {
       dev_->sync(t, apply);
       dev_->run_can(t);
       if (camera) {
-        while (interlaced && exposure(field_k) - field_half_us_ <= t) {
-          first_field_pose = world_->state().T_abs_cam;
-          ++field_k;
-        }
-        if (complete_k < render_k && exposure(complete_k) + grab_us_ <= t) {
-          dev_->frames().complete_grab(exposure(complete_k), static_cast<std::uint16_t>(world_->window().width),
-                                       static_cast<std::uint16_t>(world_->window().height),
-                                       static_cast<std::uint32_t>(world_->window().width));
-          ++complete_k;
-        }
-        if (render_k == complete_k && exposure(render_k) + (interlaced ? field_half_us_ : 0) <= t) {
-          const Pose now_pose = world_->state().T_abs_cam;
-          world_->render(dev_->frames().grab_target(), world_->window().width, interlaced ? first_field_pose : now_pose,
-                         now_pose, interlaced);
-          ++render_k;
-        }
+        service_camera(t, cam);
         if (vision_time(vision_k) <= t) {
           const auto h0 = Clock::now();
           vision_->step(t);
@@ -256,11 +268,9 @@ class Emulation {
     const double control_period = static_cast<double>(control_period_us_);
     const double vision_period = vision_period_s_ * 1e6;
     const bool camera = world_->has_camera();
-    const bool interlaced = s_.camera.interlace;
 
     // The world at 1 kHz: physics, devices, CAN, camera.
-    std::int64_t render_k = 0, complete_k = 0, field_k = 0;
-    Pose first_field_pose = Pose::Identity();
+    CameraState cam;
     TimeUs next_record = 0;
     hal::posix::PeriodicThread::Options wo;
     wo.name = "world";
@@ -275,24 +285,7 @@ class Emulation {
         std::lock_guard<std::mutex> g(dev_->can_mutex());
         dev_->run_can(t);
       }
-      if (camera) {
-        if (interlaced && t >= exposure(field_k) - field_half_us_) {
-          first_field_pose = world_->state().T_abs_cam;
-          ++field_k;
-        }
-        if (complete_k < render_k && t >= exposure(complete_k) + grab_us_) {
-          dev_->frames().complete_grab(exposure(complete_k), static_cast<std::uint16_t>(world_->window().width),
-                                       static_cast<std::uint16_t>(world_->window().height),
-                                       static_cast<std::uint32_t>(world_->window().width));
-          ++complete_k;
-        }
-        if (render_k == complete_k && t >= exposure(render_k) + (interlaced ? field_half_us_ : 0)) {
-          const Pose now_pose = world_->state().T_abs_cam;
-          world_->render(dev_->frames().grab_target(), world_->window().width, interlaced ? first_field_pose : now_pose,
-                         now_pose, interlaced);
-          ++render_k;
-        }
-      }
+      if (camera) service_camera(t, cam);
       if (t >= next_record) {
         push_world_record(t);
         next_record += control_period_us_;

@@ -7,6 +7,7 @@ visforce_unit_test(scenario_emu
   DEPENDS visforce_emu_runner
   LABELS scenario
   TIMEOUT 600)
+target_include_directories(scenario_emu PRIVATE ${PROJECT_SOURCE_DIR}/test/unit/emu_runner)
 
 file(GLOB _vf_skill_scenarios CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/skill_*.cpp)
 if(_vf_skill_scenarios)

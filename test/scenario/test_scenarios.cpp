@@ -13,20 +13,14 @@
 #include "runner/firmware_setup.hpp"
 #include "runner/run.hpp"
 #include "runner/scenario.hpp"
-#include "../unit/emu_runner/runner_test_util.hpp"
+#include "runner_test_util.hpp"
 
 namespace visforce::test {
 namespace {
 
 emu::RunOutcome run(const std::string& scenario, const std::vector<std::string>& sets, bool realtime = false) {
   const std::string dir = temp_run_dir(scenario);
-  const emu::Scenario s = emu::load_scenario(scenario_path(scenario), sets);
-  emu::RunOptions o;
-  o.out_dir = dir;
-  o.plots = false;
-  o.progress = false;
-  o.realtime = realtime;
-  emu::RunOutcome r = emu::run_scenario(s, o);
+  emu::RunOutcome r = run_scenario_into(scenario, dir, RunRequest{sets, realtime});
   std::filesystem::remove_all(dir);
   return r;
 }

@@ -2,12 +2,20 @@
 // Helpers of the emulator tests: the source tree, scenario paths, temporary run directories,
 // reading a run's files.
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdint>
 #include <cstdlib>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "runner/run.hpp"
+#include "runner/scenario.hpp"
 
 namespace visforce::test {
 
@@ -51,6 +59,26 @@ inline std::vector<std::string> lines_of(const std::string& text) {
   std::istringstream in(text);
   for (std::string l; std::getline(in, l);) out.push_back(l);
   return out;
+}
+
+struct RunRequest {
+  std::vector<std::string> sets;
+  bool realtime = false;
+  std::uint32_t extra_control_us = 0;
+  std::optional<std::uint64_t> seed;
+};
+
+/// Runs a shipped scenario without plots or progress into `dir`.
+inline emu::RunOutcome run_scenario_into(const std::string& scenario, const std::string& dir, const RunRequest& q) {
+  const emu::Scenario s = emu::load_scenario(scenario_path(scenario), q.sets);
+  emu::RunOptions o;
+  o.out_dir = dir;
+  o.plots = false;
+  o.progress = false;
+  o.realtime = q.realtime;
+  o.control_extra_us = q.extra_control_us;
+  o.seed = q.seed;
+  return emu::run_scenario(s, o);
 }
 
 }  // namespace visforce::test

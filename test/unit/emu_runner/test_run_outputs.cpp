@@ -23,14 +23,7 @@ emu::RunOutcome run_short(const std::string& scenario, const std::string& dir, d
                           std::vector<std::string> sets = {}, std::uint32_t extra_control_us = 0,
                           std::optional<std::uint64_t> seed = std::nullopt) {
   sets.push_back("scenario.duration_s=" + std::to_string(seconds));
-  const emu::Scenario s = emu::load_scenario(scenario_path(scenario), sets);
-  emu::RunOptions o;
-  o.out_dir = dir;
-  o.plots = false;
-  o.progress = false;
-  o.control_extra_us = extra_control_us;
-  o.seed = seed;
-  return emu::run_scenario(s, o);
+  return run_scenario_into(scenario, dir, RunRequest{sets, false, extra_control_us, seed});
 }
 
 TEST(RunOutputs, SummaryHasEveryKeyAndTheFilesExist) {
