@@ -20,7 +20,10 @@ namespace {
 
 emu::RunOutcome run(const std::string& scenario, const std::vector<std::string>& sets, bool realtime = false) {
   const std::string dir = temp_run_dir(scenario);
-  emu::RunOutcome r = run_scenario_into(scenario, dir, RunRequest{sets, realtime});
+  RunRequest q;
+  q.sets = sets;
+  q.realtime = realtime;
+  emu::RunOutcome r = run_scenario_into(scenario, dir, q);
   std::filesystem::remove_all(dir);
   return r;
 }
