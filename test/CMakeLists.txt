@@ -10,3 +10,8 @@ add_subdirectory(unit)
 add_subdirectory(tools)
 add_subdirectory(timing)
 add_subdirectory(fuzz)
+
+# The skills' scenario tests (test/scenario/skill_scenarios.cmake), after the emulator exists.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenario/skill_scenarios.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/scenario/skill_scenarios.cmake)
+endif()

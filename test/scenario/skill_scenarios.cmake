@@ -1,0 +1,41 @@
+# The skills' scenario acceptance tests (issue 8): each runs `visforce-emu run` in lockstep on a
+# seeded scenario and checks the Done-when numbers with skill_check.py. Labelled `scenario`.
+# Included from test/CMakeLists.txt (or test/scenario/CMakeLists.txt once it exists).
+set(_skill_dir ${CMAKE_CURRENT_LIST_DIR})
+set(_emu_scenarios ${PROJECT_SOURCE_DIR}/host_emu/scenarios)
+
+function(visforce_skill_scenario name)
+  cmake_parse_arguments(S "" "SCENARIO" "SET;EXPECT;SPECIAL" ${ARGN})
+  set(args --emu $<TARGET_FILE:visforce-emu> --scenario ${S_SCENARIO}
+           --out ${CMAKE_BINARY_DIR}/scenario-runs/${name})
+  foreach(s IN LISTS S_SET)
+    list(APPEND args --set ${s})
+  endforeach()
+  foreach(e IN LISTS S_EXPECT)
+    list(APPEND args --expect ${e})
+  endforeach()
+  foreach(e IN LISTS S_SPECIAL)
+    list(APPEND args --special ${e})
+  endforeach()
+  add_test(NAME scenario.${name} COMMAND /usr/bin/python3 ${_skill_dir}/skill_check.py ${args})
+  set_tests_properties(scenario.${name} PROPERTIES LABELS "scenario" TIMEOUT 300)
+endfunction()
+
+if(TARGET visforce-emu)
+  # §6.5: feedback only at 25 mm/s — contact loss or forces far from 30 N (the book: both, and
+  # up to about 60 N).
+  visforce_skill_scenario(skill_sine_feedback_25
+    SCENARIO ${_emu_scenarios}/sine_feedback.toml
+    EXPECT "force.max_abs_error_N>=20")
+  # §6.3 program with feedforward at 25 mm/s: max error ≤ 10 N, no contact loss, the logged
+  # path on the actual tool path within 1 mm (Fig. 6.10 bottom).
+  visforce_skill_scenario(skill_sine_feedforward_25
+    SCENARIO ${_skill_dir}/skill_sine_feedforward.toml
+    EXPECT "outcome==\"completed\"" "force.max_abs_error_N<=10" "force.contact_lost_s==0"
+           "truth.contact_lost_s==0" "path.match_max_error_mm<=1" "distance_mm>=549")
+  # ... and at 75 mm/s: no contact loss.
+  visforce_skill_scenario(skill_sine_feedforward_75
+    SCENARIO ${_skill_dir}/skill_sine_feedforward.toml
+    SET "task.x.velocity=75"
+    EXPECT "outcome==\"completed\"" "force.contact_lost_s==0" "truth.contact_lost_s==0")
+endif()
