@@ -124,6 +124,17 @@ CornerVisionResult CornerVision::step(const vision::ImageView& image, const Cont
   return out;
 }
 
+Vec2 corner_steering_target(const Vec2& A, double r_AB, const Vec2& vertex, double after_angle) {
+  const Vec2 d(std::cos(after_angle), std::sin(after_angle));
+  const Vec2 w = vertex - A;
+  // |w + λ d| = r_AB, λ >= 0: λ² + 2λ(w·d) + |w|² − r² = 0.
+  const double b = w.dot(d);
+  const double disc = b * b - (w.squaredNorm() - r_AB * r_AB);
+  if (disc < 0.0) return vertex;
+  const double lambda = -b + std::sqrt(disc);
+  return lambda > 0.0 ? Vec2(vertex + lambda * d) : vertex;
+}
+
 const char* to_string(CornerState s) {
   switch (s) {
     case CornerState::normal: return "normal";
@@ -140,6 +151,7 @@ void CornerPlanner::reset() {
   v_ = -1.0;
   corner_ = {};
   turned_ = 0.0;
+  blind_hold_ = 0.0;
 }
 
 CornerPlannerOutput CornerPlanner::step(const CornerPlannerInput& in) {
@@ -150,6 +162,7 @@ CornerPlannerOutput CornerPlanner::step(const CornerPlannerInput& in) {
                                                      state_ == CornerState::speed_up)) {
     corner_ = in.event;
     state_ = CornerState::slow_down;
+    blind_hold_ = 0.0;
   } else if (in.event.kind == CornerEventKind::refined && state_ == CornerState::slow_down) {
     corner_.offset_corner = in.event.offset_corner;
     corner_.vertex = in.event.vertex;
@@ -160,7 +173,12 @@ CornerPlannerOutput CornerPlanner::step(const CornerPlannerInput& in) {
   switch (state_) {
     case CornerState::normal:
     case CornerState::look_ahead: {
-      const bool blind = !in.look_ahead_edge && c.v_normal > c.v_centre_limit;
+      if (!in.look_ahead_edge) {
+        blind_hold_ = c.look_ahead_hold_mm;
+      } else if (blind_hold_ > 0.0) {
+        blind_hold_ -= v_ * in.dt_s;
+      }
+      const bool blind = blind_hold_ > 0.0 && c.v_normal > c.v_centre_limit;
       state_ = blind ? CornerState::look_ahead : CornerState::normal;
       const double target = blind ? c.v_centre_limit : c.v_normal;
       v_ = v_ > target ? (v_ - c.a_slow_down * in.dt_s > target ? v_ - c.a_slow_down * in.dt_s : target)

@@ -44,8 +44,9 @@ struct CornerVisionConfig {
   vision::CornerConfig detector{};
   double refine_max_x_cam_mm = 1.5;  ///< camera "back over the contour" for the refinement (§7.2)
   /// Look-ahead on the top lines (beyond the book, §7.4): a scan band centred this many pixels
-  /// above the image centre; negative disables it.
-  double look_ahead_rows = -1.0;
+  /// above the image centre; negative disables it. It only slows the planner down when the
+  /// normal speed is above CornerPlannerConfig::v_centre_limit.
+  double look_ahead_rows = 56.0;
 };
 
 enum class CornerEventKind : std::uint8_t { none, detected, refined };
@@ -101,13 +102,22 @@ struct CornerPlannerConfig {
   double v_normal = 50.0;        ///< mm/s (§7.4)
   double v_corner = 10.0;        ///< mm/s round the corner
   double v_centre_limit = 50.0;  ///< highest speed the centre lines alone see corners at (§7.4)
-  double a_slow_down = 100.0;    ///< mm/s²
+  double a_slow_down = 300.0;    ///< mm/s²
   double a_speed_up = 50.0;      ///< mm/s²
   double r_t = 12.5;             ///< tool radius (mm), (7.5)
   double k_tool = 13.2;          ///< tool stiffness (N/mm), §7.4, (7.5)
   double turn_done_tolerance = 0.03;  ///< rad: the corner is taken when the task frame turned this close
   double fast_turn = 0.5;        ///< rad/s: |ω_vs| above this is a fast end-effector turn (§7.3)
+  double K_steer = 4.0;          ///< 1/s: turning the camera onto the edge after the corner
+  /// Look-ahead: the cap stays this long (mm of travel) after the top lines last saw no edge.
+  double look_ahead_hold_mm = 30.0;
 };
+
+/// Where the optical axis should be while the camera has no contour under it past a corner:
+/// the point of the edge after the corner (the ray from `vertex` at angle `after_angle`) at
+/// distance r_AB from the tool centre A, or the vertex itself while A is farther than r_AB
+/// from it. (§7.3)
+Vec2 corner_steering_target(const Vec2& A, double r_AB, const Vec2& vertex, double after_angle);
 
 struct CornerPlannerInput {
   double dt_s = 0.01;
@@ -144,6 +154,7 @@ class CornerPlanner {
   double v_ = -1.0;  ///< current set-point (negative: not started)
   CornerEvent corner_{};
   double theta_entry_ = 0.0;
+  double blind_hold_ = 0.0;  ///< look-ahead hold left (mm)
   double theta_prev_ = 0.0;
   double turned_ = 0.0;
 };

@@ -228,6 +228,7 @@ struct CornerVisionState {
   CornerVision vision;
   std::uint32_t path_index = 0;
   CornerPayload payload{};
+  TimeUs last_exposure_us = -1;
   double prev_ee_angle = 0.0;
   TimeUs prev_t = -1;
   double tf_angle_at_detection = 0.0;
@@ -243,8 +244,9 @@ struct CornerControlState {
 };
 CornerControlState g_corner_control;
 
-void corner_vision_enter(void* s, const VisionContext&) {
+void corner_vision_enter(void* s, const VisionContext& ctx) {
   auto& st = *static_cast<CornerVisionState*>(s);
+  if (continues_previous(st.last_exposure_us, ctx)) return;
   st.vision.reset();
   st.path_index = 0;
   st.payload = {};
@@ -258,6 +260,7 @@ bool corner_vision_process(void* s, const VisionContext& ctx, VisionResult& r) {
     return true;
   }
   st.vision.contour = contour_vision_config(ctx);
+  st.last_exposure_us = ctx.exposure_us;
   st.vision.corner = g_parameters.corner_vision;
   st.vision.corner.detector.scan = st.vision.contour.scan;
   const ContourImageInput in = image_input(ctx);
@@ -301,14 +304,17 @@ bool corner_vision_process(void* s, const VisionContext& ctx, VisionResult& r) {
 
 void corner_control_enter(void* s, const ControlContext& ctx) {
   auto& st = *static_cast<CornerControlState*>(s);
+  const bool continuing = st.carry.have && ctx.now_us - st.carry.last_now_us <= static_cast<TimeUs>(1.5e6 * ctx.dt_s);
   st.planner.reset();
   st.planner.config = g_parameters.corner;
   st.v_spec = ctx.spec != nullptr ? ctx.spec->dir[0].velocity : 0.0;
   if (st.v_spec > 0.0) st.planner.config.v_normal = st.v_spec;
   st.planner.config.r_t = ctx.config->tool.radius_mm;
   st.planner.config.k_tool = ctx.config->tool.compliance_mm_n > 0.0 ? 1.0 / ctx.config->tool.compliance_mm_n : 0.0;
-  st.seen_corner = st.seen_refine = 0;
-  st.last_state = CornerState::normal;
+  if (!continuing) {
+    st.seen_corner = st.seen_refine = 0;
+    st.last_state = CornerState::normal;
+  }
 }
 
 void corner_control_prepare(void* s, const ControlContext& ctx, tff::TaskInputs& inputs, SkillControlOutput& out) {
@@ -329,8 +335,11 @@ void corner_control_prepare(void* s, const ControlContext& ctx, tff::TaskInputs&
       in.event.vertex = Vec2(p.vertex_x, p.vertex_y);
       in.event.turn = p.turn;
       in.event.theta_before = p.theta_before;
-      if (p.corner_id != st.seen_corner) out.add_event(kEventCornerDetected, p.turn);
-      else out.add_event(kEventCornerRefined, 0.0);
+      if (p.corner_id != st.seen_corner) {
+        out.add_event(kEventCornerDetected, p.turn);
+      } else {
+        out.add_event(kEventCornerRefined, (in.event.offset_corner - st.planner.corner().offset_corner).norm());
+      }
       st.seen_corner = p.corner_id;
       st.seen_refine = p.refine_id;
     }
@@ -349,7 +358,28 @@ void corner_control_prepare(void* s, const ControlContext& ctx, tff::TaskInputs&
 
 void corner_control_finish(void* s, const ControlContext& ctx, const tff::ControllerOutput& controller,
                            SkillControlOutput& out) {
-  end_effector_rotation(static_cast<CornerControlState*>(s)->carry, ctx, controller, true, out);
+  auto& st = *static_cast<CornerControlState*>(s);
+  end_effector_rotation(st.carry, ctx, controller, true, out);
+  const bool seen = ctx.vision != nullptr && ctx.vision_info.usable() && ctx.vision->contour.valid;
+  const CornerState cs = st.planner.state();
+  if (seen || (cs != CornerState::slow_down && cs != CornerState::corner && cs != CornerState::speed_up)) return;
+  // §7.3: past the corner the camera has no contour under it; turn the end effector fast so
+  // that the optical axis goes to the edge after the corner, known from the detection.
+  const Pose T_abs_tf = out.set_relation ? ctx.T_abs_ee * out.T_ee_tf : ctx.T_abs_tf;
+  const Pose T_abs_cam = ctx.T_abs_ee * ctx.config->camera.T_ee_cam;
+  const DoubleContactGeometry g = geometry_at_depth(T_abs_tf, T_abs_cam, ctx.config->camera.contour_depth_mm);
+  const CornerEvent& c = st.planner.corner();
+  const double travel = c.theta_before + path::object_side(task_z_up(T_abs_tf)) * 1.5707963267948966;
+  const Vec2 A(T_abs_tf.translation().x(), T_abs_tf.translation().y());
+  const Vec2 target = corner_steering_target(A, g.r_AB.norm(), c.vertex, travel + c.turn);
+  const double err = vision::wrap_angle(std::atan2(target.y() - A.y(), target.x() - A.x()) -
+                                        std::atan2(g.r_AB.y(), g.r_AB.x()));
+  double w = g_parameters.corner.K_steer * err;
+  const double lim = g_parameters.contour_control.max_omega_vs;
+  w = w > lim ? lim : (w < -lim ? -lim : w);
+  out.ee_omega_z = task_z_up(T_abs_tf) * w;
+  const double rate = controller.V_tf_cmd(5) + out.V_tf_add(5) - out.ee_omega_z;
+  st.carry.next_T_ee_tf = turned_about_z(ctx.T_abs_ee.inverse() * T_abs_tf, rate * ctx.dt_s);
 }
 
 const SkillHooks kCornerFollowing{
@@ -357,6 +387,10 @@ const SkillHooks kCornerFollowing{
     corner_control_finish, corner_vision_enter, corner_vision_process, skill_event_name};
 
 // ---------------- camera positioning (§8.2, SUBTASK 1.8) ----------------
+
+struct PositioningPayload {
+  double search_x_mm = 0.0;  ///< where to move the optical axis along the camera x axis (search)
+};
 
 struct PositioningVisionState {
   ContourVision vision;
@@ -374,6 +408,19 @@ bool positioning_vision_process(void* s, const VisionContext& ctx, VisionResult&
   const ContourVisionResult c = st.vision.measure(ctx.image, image_input(ctx), coc);
   fill_contour(c, st.vision.config.depth_mm, r);
   if (!c.contour_valid) {
+    // No contour under the camera (§4.5.1, 1.2: search the edge): is the optical axis over
+    // the dark object or over the background? The search moves it across the edge.
+    const vision::ImageView& im = ctx.image;
+    long sum = 0;
+    int n = 0;
+    for (int v = im.height() / 2 - 2; v <= im.height() / 2 + 2; ++v)
+      for (int u = 0; u < im.width(); ++u, ++n) sum += im.at(u, v);
+    const double mean = n > 0 ? static_cast<double>(sum) / n : 255.0;
+    const bool over_object = mean < vision::kDefaultThreshold;
+    const bool object_left = ctx.config->vision.object_side == partitions::ObjectSide::left;
+    PositioningPayload p;
+    p.search_x_mm = (over_object == object_left ? 1.0 : -1.0) * g_parameters.search_step_mm;
+    put_payload(r, p);
     r.status = partitions::VisionStatus::scan_failed;
     return true;
   }
@@ -398,6 +445,20 @@ RelationCarry g_positioning_relation;
 void positioning_control_finish(void* s, const ControlContext& ctx, const tff::ControllerOutput& controller,
                                 SkillControlOutput& out) {
   end_effector_rotation(*static_cast<RelationCarry*>(s), ctx, controller, false, out);
+  PositioningPayload p;
+  if (ctx.vision != nullptr && ctx.vision_info.usable() && !ctx.vision->contour.valid && get_payload(*ctx.vision, p)) {
+    // Search: turn the end effector as if the contour were seen at search_x_mm (6.4).
+    ContourControlConfig cfg = g_parameters.contour_control;
+    cfg.depth_mm = ctx.config->camera.contour_depth_mm;
+    cfg.use_omega2 = false;
+    ContourSighting seen;
+    seen.valid = true;
+    seen.x_cam_mm = p.search_x_mm;
+    const Pose T_abs_tf = out.set_relation ? ctx.T_abs_ee * out.T_ee_tf : ctx.T_abs_tf;
+    const ContourControlOutput w =
+        contour_rotation(cfg, controller.V_tf_cmd, seen, T_abs_tf, ctx.T_abs_ee * ctx.config->camera.T_ee_cam);
+    out.ee_omega_z = task_z_up(T_abs_tf) * w.omega_vs;
+  }
 }
 
 const SkillHooks kCameraPositioning{

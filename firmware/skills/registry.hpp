@@ -35,6 +35,9 @@ struct SkillParameters {
   int curvature_m = 9;                     ///< m of (6.19)
   vision::CurvatureConfig curvature{};
   bool compliance_in_feedforward = true;   ///< (6.21)
+  /// camera_positioning without a contour in view: the optical axis is moved as if the contour
+  /// were seen this far along the camera x axis, towards the edge (mm).
+  double search_step_mm = 4.0;
   double max_log_x_cam_mm = 5.0;
   // corners (chapter 7)
   CornerPlannerConfig corner{};
