@@ -173,7 +173,8 @@ SkillRegistry builtin_skills();
 SkillId skill_from_name(const char* name);
 
 /// The skill a subtask needs: its `skill:` name, or contour_following for the relation
-/// `variable - visual servoing` (§6.4.1), or none.
+/// `variable - visual servoing` (§6.4.1), or camera_positioning for a `variable` relation whose
+/// until-condition reads a camera-frame feature (SUBTASK 1.8 of §4.5.1), or none.
 SkillId skill_for(const tff::SubtaskSpec& s);
 
 }  // namespace visforce::partitions

@@ -58,9 +58,26 @@ SkillId skill_from_name(const char* name) {
   return SkillId::unknown;
 }
 
+namespace {
+// A condition on a vision feature measured in the camera frame.
+bool reads_camera_feature(const tff::Condition& c) {
+  for (int i = 0; i < c.count; ++i) {
+    const tff::Comparison& k = c.items[i];
+    if (k.in_camera_frame &&
+        (k.subject == tff::Subject::feature_distance || k.subject == tff::Subject::feature_angle)) {
+      return true;
+    }
+  }
+  return false;
+}
+}  // namespace
+
 SkillId skill_for(const tff::SubtaskSpec& s) {
   if (!s.skill.empty()) return skill_from_name(s.skill.c_str());
   if (s.relation == tff::TaskFrameRelation::variable_visual_servoing) return SkillId::contour_following;
+  // SUBTASK 1.8 of §4.5.1 as printed: a variable relation whose subtask ends on a camera-frame
+  // feature uses the free rotation about the tool axis to put the camera over the contour.
+  if (s.relation == tff::TaskFrameRelation::variable && reads_camera_feature(s.until)) return SkillId::camera_positioning;
   return SkillId::none;
 }
 
