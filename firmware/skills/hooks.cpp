@@ -201,7 +201,9 @@ bool contour_vision_process(void* s, const VisionContext& ctx, VisionResult& r) 
   return true;
 }
 
-RelationCarry g_contour_relation;
+/// One carry for all variable-relation skills (only one runs at a time), so that camera
+/// positioning → lead-in → following hand the relation on.
+RelationCarry g_relation;
 
 void contour_control_finish(void* s, const ControlContext& ctx, const tff::ControllerOutput& controller,
                             SkillControlOutput& out) {
@@ -209,7 +211,7 @@ void contour_control_finish(void* s, const ControlContext& ctx, const tff::Contr
 }
 
 const SkillHooks kContourFollowing{
-    "contour_following", &g_contour_relation, &g_contour_vision, nullptr, nullptr, contour_control_finish,
+    "contour_following", &g_relation, &g_contour_vision, nullptr, nullptr, contour_control_finish,
     contour_vision_enter, contour_vision_process, skill_event_name};
 
 // ---------------- corners (chapter 7) ----------------
@@ -236,7 +238,6 @@ struct CornerVisionState {
 CornerVisionState g_corner_vision;
 
 struct CornerControlState {
-  RelationCarry carry;
   CornerPlanner planner;
   std::uint32_t seen_corner = 0, seen_refine = 0;
   CornerState last_state = CornerState::normal;
@@ -304,7 +305,7 @@ bool corner_vision_process(void* s, const VisionContext& ctx, VisionResult& r) {
 
 void corner_control_enter(void* s, const ControlContext& ctx) {
   auto& st = *static_cast<CornerControlState*>(s);
-  const bool continuing = st.carry.have && ctx.now_us - st.carry.last_now_us <= static_cast<TimeUs>(1.5e6 * ctx.dt_s);
+  const bool continuing = g_relation.have && ctx.now_us - g_relation.last_now_us <= static_cast<TimeUs>(1.5e6 * ctx.dt_s);
   st.planner.reset();
   st.planner.config = g_parameters.corner;
   st.v_spec = ctx.spec != nullptr ? ctx.spec->dir[0].velocity : 0.0;
@@ -359,7 +360,7 @@ void corner_control_prepare(void* s, const ControlContext& ctx, tff::TaskInputs&
 void corner_control_finish(void* s, const ControlContext& ctx, const tff::ControllerOutput& controller,
                            SkillControlOutput& out) {
   auto& st = *static_cast<CornerControlState*>(s);
-  end_effector_rotation(st.carry, ctx, controller, true, out);
+  end_effector_rotation(g_relation, ctx, controller, true, out);
   const bool seen = ctx.vision != nullptr && ctx.vision_info.usable() && ctx.vision->contour.valid;
   const CornerState cs = st.planner.state();
   if (seen || (cs != CornerState::slow_down && cs != CornerState::corner && cs != CornerState::speed_up)) return;
@@ -379,7 +380,7 @@ void corner_control_finish(void* s, const ControlContext& ctx, const tff::Contro
   w = w > lim ? lim : (w < -lim ? -lim : w);
   out.ee_omega_z = task_z_up(T_abs_tf) * w;
   const double rate = controller.V_tf_cmd(5) + out.V_tf_add(5) - out.ee_omega_z;
-  st.carry.next_T_ee_tf = turned_about_z(ctx.T_abs_ee.inverse() * T_abs_tf, rate * ctx.dt_s);
+  g_relation.next_T_ee_tf = turned_about_z(ctx.T_abs_ee.inverse() * T_abs_tf, rate * ctx.dt_s);
 }
 
 const SkillHooks kCornerFollowing{
@@ -440,8 +441,6 @@ bool positioning_vision_process(void* s, const VisionContext& ctx, VisionResult&
   return true;
 }
 
-RelationCarry g_positioning_relation;
-
 void positioning_control_finish(void* s, const ControlContext& ctx, const tff::ControllerOutput& controller,
                                 SkillControlOutput& out) {
   end_effector_rotation(*static_cast<RelationCarry*>(s), ctx, controller, false, out);
@@ -462,7 +461,7 @@ void positioning_control_finish(void* s, const ControlContext& ctx, const tff::C
 }
 
 const SkillHooks kCameraPositioning{
-    "camera_positioning", &g_positioning_relation, &g_positioning_vision, nullptr, nullptr, positioning_control_finish,
+    "camera_positioning", &g_relation, &g_positioning_vision, nullptr, nullptr, positioning_control_finish,
     nullptr, positioning_vision_process, skill_event_name};
 
 // ---------------- 3D alignment (chapter 5) ----------------

@@ -70,7 +70,28 @@ def subtasks_in_order(out, summary):
     return ok, f'subtask order {seq}, ended by {fired}, reason {summary.get("reason")}'
 
 
-SPECIALS = {'subtasks_in_order': subtasks_in_order}
+def corner_taken(out, summary):
+    """corner_vision: in the main subtask the corner is detected (event 1) and the planner goes
+    slow_down (2) → corner (3) → speed_up (4) → normal (0), in that order."""
+    c = rows(os.path.join(out, 'control.csv'))
+    main = max(int(r['subtask']) for r in c if r['phase'] == 'running')
+    seen = []
+    for r in c:
+        if int(r['subtask']) != main or not r['events']:
+            continue
+        for ev in r['events'].split(';'):
+            code, value = ev.split(':')
+            if code == '1':
+                seen.append('detected')
+            elif code == '3':
+                seen.append({0: 'normal', 1: 'look_ahead', 2: 'slow_down', 3: 'corner', 4: 'speed_up'}[int(float(value))])
+    want = ['detected', 'slow_down', 'corner', 'speed_up', 'normal']
+    it = iter(seen)
+    ok = all(w in it for w in want)
+    return ok, 'events ' + ' '.join(seen)
+
+
+SPECIALS = {'subtasks_in_order': subtasks_in_order, 'corner_taken': corner_taken}
 
 
 def main():

@@ -38,4 +38,32 @@ if(TARGET visforce-emu)
     SCENARIO ${_skill_dir}/skill_sine_feedforward.toml
     SET "task.x.velocity=75"
     EXPECT "outcome==\"completed\"" "force.contact_lost_s==0" "truth.contact_lost_s==0")
+  # §7.4, Fig. 7.7: force only round the 90° corner: acceptable at 10 mm/s, not at 20 mm/s.
+  visforce_skill_scenario(skill_corner_force_only_10
+    SCENARIO ${_skill_dir}/skill_corner_force_only.toml
+    SET "task.x.velocity=10"
+    EXPECT "outcome==\"completed\"" "force.contact_lost_s==0" "force.max_abs_error_N<=20")
+  visforce_skill_scenario(skill_corner_force_only_20
+    SCENARIO ${_skill_dir}/skill_corner_force_only.toml
+    SET "task.x.velocity=20"
+    EXPECT "force.max_abs_error_N>20")
+  # §7.2-§7.4: the corner detected, taken and left at 50 mm/s normal speed, no contact loss,
+  # normal force within 15-45 N.
+  visforce_skill_scenario(skill_corner_vision_50
+    SCENARIO ${_skill_dir}/skill_corner_vision.toml
+    EXPECT "outcome==\"completed\"" "force.contact_lost_s==0" "truth.contact_lost_s==0"
+           "force.min_N>=15" "force.max_N<=45"
+    SPECIAL corner_taken)
+  # Beyond the book (§7.4): the look-ahead on the top lines lets the normal speed exceed the
+  # centre-lines limit (50 mm/s): at 80 mm/s the corner is still caught and taken.
+  visforce_skill_scenario(skill_corner_vision_lookahead_80
+    SCENARIO ${_skill_dir}/skill_corner_vision.toml
+    SET "task.x.velocity=80"
+    EXPECT "outcome==\"completed\"" "force.contact_lost_s==0" "force.min_N>=15" "force.max_N<=45"
+    SPECIAL corner_taken)
+  # §4.5.1 / §8.2: the global traded task 1.1-1.11, each subtask ending by its until-condition.
+  visforce_skill_scenario(skill_traded_eol
+    SCENARIO ${_skill_dir}/skill_traded_eol.toml
+    EXPECT "outcome==\"completed\"" "force.contact_lost_s==0"
+    SPECIAL subtasks_in_order)
 endif()
