@@ -6,5 +6,6 @@ visforce_firmware_module(visforce_skills
     alignment.cpp
     guarded_approach.cpp
     edge_features.cpp
+    probe_distance.cpp
     hooks.cpp
   DEPENDS visforce_tff visforce_path)

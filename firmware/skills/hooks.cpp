@@ -5,6 +5,7 @@
 
 #include "partitions/skill_hooks.hpp"
 #include "path/feedforward.hpp"
+#include "skills/probe_distance.hpp"
 #include "skills/registry.hpp"
 
 namespace visforce::skills {
@@ -544,34 +545,44 @@ struct GuardedPayload {
   double distance_mm = 0.0;
 };
 
-bool guarded_vision_process(void*, const VisionContext& ctx, VisionResult& r) {
-  const SkillParameters& p = g_parameters;
-  // The object's edge along the approach line from the probe tip: an ISEF scan of one line.
-  vision::ScanConfig sc = ctx.config->vision.scan;
-  const vision::CameraIntrinsics cam = sub_image_camera(*ctx.config, ctx.window_u0, ctx.window_v0);
-  sc.principal = {cam.c_x, cam.c_y};
-  sc.frame.u_c = p.probe_u;
-  sc.frame.v_c = p.probe_v;
-  // Scan lines across the approach direction, the line frame's a axis along it.
-  sc.frame.angle = std::atan2(p.approach_dir_y, p.approach_dir_x);
-  sc.orient_by_polarity = true;
-  const vision::ContourScan scan = vision::scan_contour(ctx.image, sc);
-  GuardedPayload g;
-  if (scan.ok()) {
-    // Distance along the approach direction from the tip to the edge line (pixels).
-    const double tip_x = p.probe_u - cam.c_x, tip_y = cam.c_y - p.probe_v;
-    const double nx = std::cos(scan.tangent.theta), ny = std::sin(scan.tangent.theta);
-    const double along = p.approach_dir_x * nx + p.approach_dir_y * ny;
-    if (std::abs(along) > 1e-3) {
-      const double px = ((scan.tangent.point_x - tip_x) * nx + (scan.tangent.point_y - tip_y) * ny) / along;
-      const double mm_per_px = p.guarded_mm_per_px > 0.0 ? p.guarded_mm_per_px
-                                                         : cam.mu_p * -ctx.config->camera.contour_depth_mm / cam.f;
-      g.visible = true;
-      g.distance_mm = px * mm_per_px;
-    }
+/// The shared force + vision axis of a guarded approach (a1): the first axial force direction
+/// with a vision term, or -1.
+int shared_axis(const tff::SubtaskSpec* spec) {
+  if (spec == nullptr) return -1;
+  for (int i = 0; i < 3; ++i) {
+    if (spec->dir[i].type == tff::ControlType::force && spec->dir[i].shared_vision) return i;
   }
+  return -1;
+}
+
+bool guarded_vision_process(void*, const VisionContext& ctx, VisionResult& r) {
+  GuardedPayload g;
+  const int axis = shared_axis(ctx.spec);
+  if (!ctx.pose_valid || axis < 0) {
+    put_payload(r, g);
+    if (!ctx.pose_valid) r.status = partitions::VisionStatus::no_pose;
+    return true;
+  }
+  // Where the probe and the approach direction appear: the tool centre and the task axis
+  // through the hand-eye calibration. (3.22)
+  const FirmwareConfig& cfg = *ctx.config;
+  const vision::CameraIntrinsics cam = sub_image_camera(cfg, ctx.window_u0, ctx.window_v0);
+  const Pose T_cam_tcp = cfg.camera.T_ee_cam.inverse() * cfg.tool.T_ee_tcp;
+  const Pose T_cam_tf = ctx.T_abs_cam.inverse() * ctx.pose.T_abs_ee * ctx.pose.T_ee_tf;
+  const auto tip = vision::project(cam, T_cam_tcp.translation());
+  if (!tip.ok()) {
+    put_payload(r, g);
+    return true;
+  }
+  const Vec3 d = T_cam_tf.linear().col(axis);
+  const ProbeGap gap = probe_gap(ctx.image, vision::to_u(cam, tip->x_p), vision::to_v(cam, tip->y_p), d.x(), -d.y());
+  const double mm_per_px = cam.mu_p * -T_cam_tcp.translation().z() / cam.f;
+  g.visible = gap.visible;
+  g.distance_mm = gap.gap_px * mm_per_px;
   put_payload(r, g);
-  r.scan_lines = static_cast<std::uint16_t>(sc.n_lines);
+  r.feature[axis] = -g.distance_mm;  // the frame relative to the object (Table 3.1 sense)
+  r.feature_valid[axis] = g.visible;
+  r.scan_lines = static_cast<std::uint16_t>(ProbeGapConfig{}.rays);
   return true;
 }
 
@@ -589,7 +600,10 @@ void guarded_control_finish(void*, const ControlContext& ctx, const tff::Control
     cfg.k_inv = d.force.compliance;
     cfg.F_d = d.force.setpoint;
     cfg.K_vs = d.vision.gain;
-    const GuardedApproachOutput o = guarded_approach(cfg, ctx.W_tf(i), have && g.visible, g.distance_mm);  // (4.1)
+    // The distance still to go: the programmed feature set-point is the frame relative to the
+    // object where the vision part stops (f^d − f^m with f^m = −distance).
+    const double to_go = g.distance_mm + d.vision.setpoint;
+    const GuardedApproachOutput o = guarded_approach(cfg, ctx.W_tf(i), have && g.visible, to_go);  // (4.1)
     out.V_tf_add(i) = o.v_vision - controller.dir[i].vision_term;
     if (o.capped) out.add_event(kEventVisionCapped, 1.0);
   }

@@ -45,13 +45,7 @@ struct SkillParameters {
   // 3D alignment (chapter 5)
   AlignmentConfig alignment{};
   // guarded approach (§8.3)
-  GuardedApproachConfig guarded{};
-  /// Where the probe tip appears in the grabbed sub-image (pixels) and the image direction of
-  /// the approach (unit, image-plane x right / y up): the distance is measured from the tip to
-  /// the object's edge along it.
-  double probe_u = 64.0, probe_v = 100.0;
-  double approach_dir_x = 0.0, approach_dir_y = 1.0;
-  double guarded_mm_per_px = 0.0;  ///< ≤ 0: from the contour depth (3.22)
+  GuardedApproachConfig guarded{};  ///< the cap (v_vs_max); K and F^d come from the program
   // edge following (§8.4)
   EdgeFeatureConfig edge{};
 };

@@ -91,7 +91,33 @@ def corner_taken(out, summary):
     return ok, 'events ' + ' '.join(seen)
 
 
-SPECIALS = {'subtasks_in_order': subtasks_in_order, 'corner_taken': corner_taken}
+def approach_numbers(out, axis='Fx', desired=-30.0):
+    c = [r for r in rows(os.path.join(out, 'control.csv')) if r['phase'] == 'running']
+    t0 = float(c[0]['t_s'])
+    t90 = None
+    peak = 0.0
+    for r in c:
+        f = float(r[axis])
+        peak = min(peak, f) if desired < 0 else max(peak, f)
+        if t90 is None and f * (1 if desired > 0 else -1) >= 0.9 * abs(desired):
+            t90 = float(r['t_s']) - t0
+    return t90, peak
+
+
+def guarded_faster(out, summary, compare=None):
+    """guarded_approach: contact (90 % of F_d) reached with the force overshooting by at most
+    20 % of |F_d|, at least three times faster than the force-only approach from the same start."""
+    desired = summary['force']['desired_N']
+    axis = 'F' + summary['force']['axis']
+    t, peak = approach_numbers(out, axis, desired)
+    tc, _ = approach_numbers(compare, axis, desired) if compare else (None, None)
+    overshoot = (abs(peak) - abs(desired)) / abs(desired)
+    ok = t is not None and overshoot <= 0.20 and tc is not None and tc >= 3.0 * t
+    return ok, (f'contact (90 %) after {t} s, force-only {tc} s (ratio {tc / t if t and tc else None}), '
+                f'peak {peak:.1f} N: overshoot {100 * overshoot:.1f} % of |F_d|')
+
+
+SPECIALS = {'subtasks_in_order': subtasks_in_order, 'corner_taken': corner_taken, 'guarded_faster': guarded_faster}
 
 
 def main():
@@ -102,7 +128,16 @@ def main():
     ap.add_argument('--set', action='append', default=[])
     ap.add_argument('--expect', action='append', default=[])
     ap.add_argument('--special', action='append', default=[])
+    ap.add_argument('--compare', help='a second scenario run from the same start (guarded_faster)')
     a = ap.parse_args()
+    compare_out = None
+    if a.compare:
+        compare_out = a.out + '-compare'
+        p = subprocess.run([a.emu, 'run', a.compare, '--out', compare_out], capture_output=True, text=True)
+        print(p.stdout.strip())
+        if p.returncode != 0:
+            print(p.stderr, file=sys.stderr)
+            return 2
     cmd = [a.emu, 'run', a.scenario, '--out', a.out]
     for s in a.set:
         cmd += ['--set', s]
@@ -120,7 +155,8 @@ def main():
         print(('ok    ' if ok else 'FAIL  ') + msg)
         failed += not ok
     for name in a.special:
-        ok, msg = SPECIALS[name](a.out, summary)
+        fn = SPECIALS[name]
+        ok, msg = fn(a.out, summary, compare_out) if name == 'guarded_faster' else fn(a.out, summary)
         print(('ok    ' if ok else 'FAIL  ') + name + ': ' + msg)
         failed += not ok
     return 1 if failed else 0

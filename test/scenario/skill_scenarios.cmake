@@ -5,9 +5,19 @@ set(_skill_dir ${CMAKE_CURRENT_LIST_DIR})
 set(_emu_scenarios ${PROJECT_SOURCE_DIR}/host_emu/scenarios)
 
 function(visforce_skill_scenario name)
-  cmake_parse_arguments(S "" "SCENARIO" "SET;EXPECT;SPECIAL" ${ARGN})
+  cmake_parse_arguments(S "" "SCENARIO;COMPARE" "SET;EXPECT;SPECIAL" ${ARGN})
   set(args --emu $<TARGET_FILE:visforce-emu> --scenario ${S_SCENARIO}
            --out ${CMAKE_BINARY_DIR}/scenario-runs/${name})
+  if(S_COMPARE)
+    list(APPEND args --compare ${S_COMPARE})
+    # §8.3: guarded approach with shared force + vision: contact without the force overshooting by
+  # more than 20 % of |F_d|, at least three times faster than force only from the same start.
+  visforce_skill_scenario(skill_guarded_approach
+    SCENARIO ${_skill_dir}/skill_guarded_approach.toml
+    COMPARE ${_skill_dir}/skill_guarded_force_only.toml
+    EXPECT "outcome==\"completed\""
+    SPECIAL guarded_faster)
+endif()
   foreach(s IN LISTS S_SET)
     list(APPEND args --set ${s})
   endforeach()
@@ -66,4 +76,11 @@ if(TARGET visforce-emu)
     SCENARIO ${_skill_dir}/skill_traded_eol.toml
     EXPECT "outcome==\"completed\"" "force.contact_lost_s==0"
     SPECIAL subtasks_in_order)
+  # §8.3: guarded approach with shared force + vision: contact without the force overshooting by
+  # more than 20 % of |F_d|, at least three times faster than force only from the same start.
+  visforce_skill_scenario(skill_guarded_approach
+    SCENARIO ${_skill_dir}/skill_guarded_approach.toml
+    COMPARE ${_skill_dir}/skill_guarded_force_only.toml
+    EXPECT "outcome==\"completed\""
+    SPECIAL guarded_faster)
 endif()
