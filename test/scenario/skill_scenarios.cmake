@@ -10,14 +10,7 @@ function(visforce_skill_scenario name)
            --out ${CMAKE_BINARY_DIR}/scenario-runs/${name})
   if(S_COMPARE)
     list(APPEND args --compare ${S_COMPARE})
-    # §8.3: guarded approach with shared force + vision: contact without the force overshooting by
-  # more than 20 % of |F_d|, at least three times faster than force only from the same start.
-  visforce_skill_scenario(skill_guarded_approach
-    SCENARIO ${_skill_dir}/skill_guarded_approach.toml
-    COMPARE ${_skill_dir}/skill_guarded_force_only.toml
-    EXPECT "outcome==\"completed\""
-    SPECIAL guarded_faster)
-endif()
+  endif()
   foreach(s IN LISTS S_SET)
     list(APPEND args --set ${s})
   endforeach()
