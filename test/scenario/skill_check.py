@@ -117,7 +117,19 @@ def guarded_faster(out, summary, compare=None):
                 f'peak {peak:.1f} N: overshoot {100 * overshoot:.1f} % of |F_d|')
 
 
-SPECIALS = {'subtasks_in_order': subtasks_in_order, 'corner_taken': corner_taken, 'guarded_faster': guarded_faster}
+def curvature_m9(out, summary):
+    """constant_curved: the curvature of the logged path fitted over m = 15, 11, 9, 5 entries
+    (tools/scripts/skill_curvature.py, plotted to curvature.png in the run's folder); on every
+    constant-curvature arc within 5 % of the truth for m >= 9."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    script = os.path.join(here, '..', '..', 'tools', 'scripts', 'skill_curvature.py')
+    p = subprocess.run(['/usr/bin/python3', script, out, '--check', '--plot', os.path.join(out, 'curvature.png')],
+                       capture_output=True, text=True)
+    print(p.stdout.strip())
+    return p.returncode == 0, 'see the table above (mean error on each arc, m >= 9 must be <= 5 %)'
+
+
+SPECIALS = {'curvature_m9': curvature_m9, 'subtasks_in_order': subtasks_in_order, 'corner_taken': corner_taken, 'guarded_faster': guarded_faster}
 
 
 def main():

@@ -76,4 +76,12 @@ if(TARGET visforce-emu)
     COMPARE ${_skill_dir}/skill_guarded_force_only.toml
     EXPECT "outcome==\"completed\""
     SPECIAL guarded_faster)
+  # Appendix C: the curvature of the logged path on the constant-curvature plate E.2 at 40 mm/s,
+  # for m = 15, 11, 9, 5 (plot: scenario-runs/skill_constant_curved_40/curvature.png); within
+  # 5 % on the arcs for m >= 9. (45, 70, 110 mm/s: tools/scripts/skill_curvature.py, see
+  # docs/skills.md.)
+  visforce_skill_scenario(skill_constant_curved_40
+    SCENARIO ${_skill_dir}/skill_constant_curved.toml
+    EXPECT "outcome==\"completed\"" "force.contact_lost_s==0"
+    SPECIAL curvature_m9)
 endif()
