@@ -129,7 +129,45 @@ def curvature_m9(out, summary):
     return p.returncode == 0, 'see the table above (mean error on each arc, m >= 9 must be <= 5 %)'
 
 
-SPECIALS = {'curvature_m9': curvature_m9, 'subtasks_in_order': subtasks_in_order, 'corner_taken': corner_taken, 'guarded_faster': guarded_faster}
+def door_normal(out, summary, door=(700.0, 0.0, 450.0), radius=1000.0):
+    """door_polishing: in the main subtask the tool's z axis stays within 2° of the door's
+    surface normal (cylinder of `radius` about the door frame's x axis at z = -radius, door frame
+    at `door`, yaw 0: host_emu/scenarios/door_polishing.toml); reports the normal force's mean,
+    standard deviation, peak to peak and dominant oscillation frequency."""
+    c = [r for r in rows(os.path.join(out, 'control.csv')) if r['phase'] == 'running']
+    main = max(int(r['subtask']) for r in c)
+    worst = 0.0
+    fz = []
+    for r in c:
+        if int(r['subtask']) != main:
+            continue
+        ax, ay, az = float(r['ax_rad']), float(r['ay_rad']), float(r['az_rad'])
+        z = (math.cos(az) * math.sin(ay) * math.cos(ax) + math.sin(az) * math.sin(ax),
+             math.sin(az) * math.sin(ay) * math.cos(ax) - math.cos(az) * math.sin(ax),
+             math.cos(ay) * math.cos(ax))
+        y_, z_ = float(r['y_mm']) - door[1], float(r['z_mm']) - door[2]
+        h = math.hypot(y_, z_ + radius)
+        n = (0.0, y_ / h, (z_ + radius) / h)
+        dot = -(z[0] * n[0] + z[1] * n[1] + z[2] * n[2])  # task z points into the door
+        worst = max(worst, math.degrees(math.acos(max(-1.0, min(1.0, dot)))))
+        fz.append(float(r['Fz']))
+    mean = sum(fz) / len(fz)
+    std = math.sqrt(sum((f - mean) ** 2 for f in fz) / len(fz))
+    freq = None
+    try:
+        import numpy as np
+        spec = np.abs(np.fft.rfft(np.array(fz) - mean))
+        f = np.fft.rfftfreq(len(fz), 0.01)
+        k = 1 + int(np.argmax(spec[1:]))
+        freq = float(f[k])
+    except ImportError:
+        pass
+    ok = worst <= 2.0
+    return ok, (f'tool normal within {worst:.2f}° of the surface normal; force mean {mean:.2f} N, '
+                f'std {std:.2f} N, peak to peak {max(fz) - min(fz):.2f} N, dominant frequency {freq} Hz')
+
+
+SPECIALS = {'door_normal': door_normal, 'curvature_m9': curvature_m9, 'subtasks_in_order': subtasks_in_order, 'corner_taken': corner_taken, 'guarded_faster': guarded_faster}
 
 
 def main():

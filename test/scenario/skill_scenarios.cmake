@@ -84,4 +84,11 @@ if(TARGET visforce-emu)
     SCENARIO ${_skill_dir}/skill_constant_curved.toml
     EXPECT "outcome==\"completed\"" "force.contact_lost_s==0"
     SPECIAL curvature_m9)
+  # §8.4, TASK 5b: the door edge followed for 250 mm at 10 mm/s with the lateral camera (E.4),
+  # contact kept throughout, the tool normal within 2° of the surface normal (zero torques
+  # about tx and ty); the force's mean and oscillation are reported.
+  visforce_skill_scenario(skill_door_polishing
+    SCENARIO ${_emu_scenarios}/door_polishing.toml
+    EXPECT "outcome==\"completed\"" "distance_mm>=249" "force.contact_lost_s==0" "truth.contact_lost_s==0"
+    SPECIAL door_normal)
 endif()
