@@ -20,6 +20,8 @@ void Alignment::reset() {
   held_ = 0;
   ring_n_ = 0;
   ring_i_ = 0;
+  size_n_ = 0;
+  size_i_ = 0;
   dir_x_ = dir_y_ = 1.0;
   last_h_ = last_w_ = -1.0;
 }
@@ -30,6 +32,17 @@ double Alignment::average(double* ring, double value) {
   if (n > kMaxAverageSamples) n = kMaxAverageSamples;
   ring[ring_i_ % n] = value;
   const int count = ring_n_ + 1 < n ? ring_n_ + 1 : n;
+  double sum = 0.0;
+  for (int i = 0; i < count; ++i) sum += ring[i];
+  return sum / count;
+}
+
+double Alignment::average_size(double* ring, double value) {
+  int n = config.average_samples;
+  if (n < 1) n = 1;
+  if (n > kMaxAverageSamples) n = kMaxAverageSamples;
+  ring[size_i_ % n] = value;
+  const int count = size_n_ + 1 < n ? size_n_ + 1 : n;
   double sum = 0.0;
   for (int i = 0; i < count; ++i) sum += ring[i];
   return sum / count;
@@ -59,13 +72,21 @@ AlignmentOutput Alignment::step(const vision::SignedAreas& a, double w_p, double
   if (a.object_pixels <= 0 || !(w_p > 0.0) || !(h_p > 0.0)) return out;  // stand still
   AlignmentMeasurement& m = out.m;
   m.valid = true;
-  m.w_p = w_p;
-  m.h_p = h_p;
   const double N = a.object_pixels;
   m.e_x_px = a.xs_ra / N * 0.5 * w_p;  // (A.29)
   m.e_y_px = a.ys_ra / N * 0.5 * h_p;  // (A.30)
   const double spread = w_p * w_p - h_p * h_p;
-  m.phi = std::abs(spread) > 1.0 ? 2.0 * a.xys_ra / spread : 0.0;  // (A.31)
+  const double phi = std::abs(spread) > 1.0 ? 2.0 * a.xys_ra / spread : 0.0;  // (A.31)
+  const bool avg = c.object == AlignmentObject::rectangle;
+  m.w_p = avg ? average_size(ring_w_, w_p) : w_p;
+  m.h_p = avg ? average_size(ring_h_, h_p) : h_p;
+  m.phi = avg ? average_size(ring_phi_, phi) : phi;
+  if (avg) {
+    ++size_i_;
+    if (size_n_ < kMaxAverageSamples) ++size_n_;
+  }
+  w_p = m.w_p;
+  h_p = m.h_p;
   m.z_m = vision::depth_from_width(c.camera, c.x_w, w_p);          // (5.4)
   const bool rect = c.object == AlignmentObject::rectangle;
   if (rect && tilt_valid) {
@@ -115,6 +136,9 @@ AlignmentOutput Alignment::step(const vision::SignedAreas& a, double w_p, double
     last_h_ = h_p;
     last_w_ = w_p;
   }
+  // Step 4 as in the experiment of §5.3.5: the rotations are switched off and the camera only
+  // translates along z (and stays centred).
+  if (s >= 4 && c.freeze_rotations_in_step4) out.V_cam.tail<3>().setZero();
   // Orbit feedforward about the object's centre (Fig. 5.2): v = −ω × (0, 0, z^m).
   out.V_ff(0) = -out.V_cam(4) * m.z_m;
   out.V_ff(1) = out.V_cam(3) * m.z_m;

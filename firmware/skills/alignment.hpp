@@ -13,6 +13,9 @@
 //   1: v_x, v_y from XS_ra, YS_ra (A.29)/(A.30), turned into the centre offset in pixels
 //      (e_x = XS_ra/N·w_p/2, e_y = YS_ra/N·h_p/2) and into mm at the depth (5.4).
 //   2: ω_z from XYS_ra (A.31): φ = 2·XYS_ra/(w_p² − h_p²) for a w_p × h_p rectangle.
+//   The orientation measurements (φ, Δα, Δβ) and the sizes w_p, h_p (depth) are averaged over
+//   `average_samples` images (§5.3.5); the centring features are not (they need no averaging,
+//   XS/YS being sums over the whole object, and the loop would lose its margin).
 //   3: ω_x = K_θx·Δα (5.1), ω_y = K_θy·Δβ (5.2), Δα and Δβ averaged over `average_samples`
 //      images (10, §5.3.5). Under perspective a tilt τ about x turns the side edges by ±a·τ/|z|
 //      (a the half width), so Δα ≈ τ·x_w/|z| and likewise Δβ ≈ τ_y·y_w/|z| (y_w = x_w·h_p/w_p):
@@ -21,7 +24,9 @@
 //      the tilt so estimated (τ̂_x = Δα·|z^m|/x_w). With the orbit feedforward of Fig. 5.2 — the translation that keeps the
 //      object's centre (at depth z^m on the optical axis) still: v^ff = −ω × (0, 0, z^m), i.e.
 //      v_y^ff = ω_x·z^m, v_x^ff = −ω_y·z^m.
-//   4: v_z = −K_z·(z^d − z^m) (5.3) with z^m = −x_w·f/(w_p·μ_p) (5.4).
+//   4: v_z = −K_z·(z^d − z^m) (5.3) with z^m = −x_w·f/(w_p·μ_p) (5.4); as in the experiment of
+//      §5.3.5 the rotations can be switched off for this step (freeze_rotations_in_step4, off by default:
+//      Fig. 5.5 keeps every earlier step active).
 //
 // Circle and ellipse (§5.1.1, §5.1.2): steps 1, 2 (ellipse only: a circle has no axis) and 4 as
 // above with the extents of the object; step 3 has no signed feature and searches the maximum
@@ -68,6 +73,9 @@ struct AlignmentConfig {
   double tilt_rad = 0.003;    ///< on the estimated tilt τ̂ (about 0.17°)
   double depth_mm = 1.0;
   int hold_samples = 5;
+  /// §5.3.5: for the final distance step all rotations are switched off (the orientation
+  /// measurements are too noisy to keep servoing on once their end conditions are met).
+  bool freeze_rotations_in_step4 = false;
   // circle / ellipse step 3
   double omega_search = 0.02;  ///< rad/s
   int delta_h_px = 1;
@@ -107,10 +115,15 @@ class Alignment {
 
  private:
   double average(double* ring, double value);
+  double average_size(double* ring, double value);
   AlignmentStep step_ = AlignmentStep::centre;
   int held_ = 0;
   double ring_a_[kMaxAverageSamples] = {};
   double ring_b_[kMaxAverageSamples] = {};
+  double ring_w_[kMaxAverageSamples] = {};
+  double ring_h_[kMaxAverageSamples] = {};
+  double ring_phi_[kMaxAverageSamples] = {};
+  int size_n_ = 0, size_i_ = 0;
   int ring_n_ = 0, ring_i_ = 0;
   // hill climbing (circle/ellipse)
   double dir_x_ = 1.0, dir_y_ = 1.0;

@@ -21,6 +21,7 @@ using partitions::VisionContext;
 using partitions::VisionResult;
 
 constexpr int kThz = 5;
+constexpr bool kDebugAlways = false;  // true: publish the alignment features every image (logs)
 
 SkillParameters g_parameters{};
 
@@ -500,12 +501,14 @@ bool alignment_vision_process(void* s, const VisionContext& ctx, VisionResult& r
   p.done = o.done;
   p.valid = o.m.valid;
   put_payload(r, p);
-  // Features for until-conditions (camera frame = task frame): the remaining errors.
-  if (o.m.valid) {
+  // Features for until-conditions (camera frame = task frame), published once the four steps
+  // have ended (every end condition held for hold_samples images): a program's until-clause
+  // on them then fires on the skill's own global end condition, not on a lucky noisy image.
+  if (o.m.valid && (o.done || kDebugAlways)) {
     const double mm_per_px = st.alignment.config.camera.mu_p * -o.m.z_m / st.alignment.config.camera.f;
     r.feature[0] = -o.m.e_x_px * mm_per_px;
     r.feature[1] = -o.m.e_y_px * mm_per_px;
-    r.feature[2] = o.m.z_m - st.alignment.config.z_d;
+    r.feature[2] = o.m.z_m;  // the object plane's depth (5.4)
     r.feature[3] = o.m.tilt_x;
     r.feature[4] = o.m.tilt_y;
     r.feature[5] = o.m.phi;

@@ -167,7 +167,44 @@ def door_normal(out, summary, door=(700.0, 0.0, 450.0), radius=1000.0):
                 f'std {std:.2f} N, peak to peak {max(fz) - min(fz):.2f} N, dominant frequency {freq} Hz')
 
 
-SPECIALS = {'door_normal': door_normal, 'curvature_m9': curvature_m9, 'subtasks_in_order': subtasks_in_order, 'corner_taken': corner_taken, 'guarded_faster': guarded_faster}
+def alignment_steps(out, summary, marker=(900.0, 0.0, 300.0), f_px_per_mm=6.146 / 0.011):
+    """alignment_rectangle: the skill reports steps 1, 2, 3, 4 and done (events 4 and 5) in order;
+    at the done event the optical axis meets the marker's centre within 1 px (truth from
+    world.csv). The true plane-orientation error there is reported (issue 8 asks < 0.5°; see
+    docs/skills.md for what the emulator shows)."""
+    c = rows(os.path.join(out, 'control.csv'))
+    steps = []
+    t_done = None
+    for r in c:
+        for ev in (r['events'].split(';') if r['events'] else []):
+            code, value = ev.split(':')
+            if code == '4':
+                steps.append(int(float(value)))
+            elif code == '5' and t_done is None:
+                t_done = float(r['t_s'])
+    if t_done is None and summary.get('reason') == 'program finished':
+        # The until-clause fires on the features the skill publishes at done, before its
+        # control hook could report the event: the end of the program is the done time.
+        t_done = max(float(r['t_s']) for r in c if r['phase'] == 'running')
+    w = None
+    if t_done is not None:
+        for r in rows(os.path.join(out, 'world.csv')):
+            if float(r['t_s']) >= t_done:
+                w = r
+                break
+    if w is None:
+        return False, f'steps {steps}, never done'
+    cx, cy, cz = float(w['cam_x_mm']), float(w['cam_y_mm']), float(w['cam_z_mm'])
+    ax, ay = float(w['axis_x_mm']), float(w['axis_y_mm'])
+    depth = cz - marker[2]
+    tilt = math.degrees(math.atan2(math.hypot(ax - cx, ay - cy), depth))
+    centre_px = math.hypot(ax - marker[0], ay - marker[1]) * f_px_per_mm / depth
+    ok = steps[:4] == [1, 2, 3, 4] and centre_px < 1.0
+    return ok, (f'steps {steps}, done at {t_done:.2f} s: centre error {centre_px:.2f} px, '
+                f'plane orientation error {tilt:.2f} deg, camera {depth:.1f} mm above the marker')
+
+
+SPECIALS = {'alignment_steps': alignment_steps, 'door_normal': door_normal, 'curvature_m9': curvature_m9, 'subtasks_in_order': subtasks_in_order, 'corner_taken': corner_taken, 'guarded_faster': guarded_faster}
 
 
 def main():

@@ -91,4 +91,11 @@ if(TARGET visforce-emu)
     SCENARIO ${_emu_scenarios}/door_polishing.toml
     EXPECT "outcome==\"completed\"" "distance_mm>=249" "force.contact_lost_s==0" "truth.contact_lost_s==0"
     SPECIAL door_normal)
+  # §5.1.3, §5.2, §5.3.5: rectangle alignment from 21.6 mm off-centre, 10° about z, 10° tilt:
+  # the four steps of Fig. 5.5 end in order and the camera ends centred within 1 px; the true
+  # plane-orientation error at the end is reported (docs/skills.md).
+  visforce_skill_scenario(skill_alignment_rectangle
+    SCENARIO ${_skill_dir}/skill_alignment_rectangle.toml
+    EXPECT "outcome==\"completed\""
+    SPECIAL alignment_steps)
 endif()
