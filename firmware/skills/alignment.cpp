@@ -18,33 +18,19 @@ const char* to_string(AlignmentStep s) {
 void Alignment::reset() {
   step_ = AlignmentStep::centre;
   held_ = 0;
-  ring_n_ = 0;
-  ring_i_ = 0;
-  size_n_ = 0;
-  size_i_ = 0;
+  for (MovingAverage* a : {&avg_alpha_, &avg_beta_, &avg_w_, &avg_h_, &avg_phi_}) a->reset();
   dir_x_ = dir_y_ = 1.0;
   last_h_ = last_w_ = -1.0;
 }
 
-double Alignment::average(double* ring, double value) {
-  int n = config.average_samples;
-  if (n < 1) n = 1;
-  if (n > kMaxAverageSamples) n = kMaxAverageSamples;
-  ring[ring_i_ % n] = value;
-  const int count = ring_n_ + 1 < n ? ring_n_ + 1 : n;
+double MovingAverage::push(double value, int window) {
+  int n = window < 1 ? 1 : (window > kMaxAverageSamples ? kMaxAverageSamples : window);
+  if (count > n) count = n;
+  ring[next % n] = value;
+  next = (next + 1) % n;
+  if (count < n) ++count;
   double sum = 0.0;
-  for (int i = 0; i < count; ++i) sum += ring[i];
-  return sum / count;
-}
-
-double Alignment::average_size(double* ring, double value) {
-  int n = config.average_samples;
-  if (n < 1) n = 1;
-  if (n > kMaxAverageSamples) n = kMaxAverageSamples;
-  ring[size_i_ % n] = value;
-  const int count = size_n_ + 1 < n ? size_n_ + 1 : n;
-  double sum = 0.0;
-  for (int i = 0; i < count; ++i) sum += ring[i];
+  for (int k = 0; k < count; ++k) sum += ring[k];
   return sum / count;
 }
 
@@ -78,25 +64,20 @@ AlignmentOutput Alignment::step(const vision::SignedAreas& a, double w_p, double
   const double spread = w_p * w_p - h_p * h_p;
   const double phi = std::abs(spread) > 1.0 ? 2.0 * a.xys_ra / spread : 0.0;  // (A.31)
   const bool avg = c.object == AlignmentObject::rectangle;
-  m.w_p = avg ? average_size(ring_w_, w_p) : w_p;
-  m.h_p = avg ? average_size(ring_h_, h_p) : h_p;
-  m.phi = avg ? average_size(ring_phi_, phi) : phi;
-  if (avg) {
-    ++size_i_;
-    if (size_n_ < kMaxAverageSamples) ++size_n_;
-  }
+  const int n = c.average_samples;
+  m.w_p = avg ? avg_w_.push(w_p, n) : w_p;
+  m.h_p = avg ? avg_h_.push(h_p, n) : h_p;
+  m.phi = avg ? avg_phi_.push(phi, n) : phi;
   w_p = m.w_p;
   h_p = m.h_p;
   m.z_m = vision::depth_from_width(c.camera, c.x_w, w_p);          // (5.4)
   const bool rect = c.object == AlignmentObject::rectangle;
   if (rect && tilt_valid) {
-    m.delta_alpha = average(ring_a_, delta_alpha);
-    m.delta_beta = average(ring_b_, delta_beta);
-    ++ring_i_;
-    if (ring_n_ < kMaxAverageSamples) ++ring_n_;
+    m.delta_alpha = avg_alpha_.push(delta_alpha, n);
+    m.delta_beta = avg_beta_.push(delta_beta, n);
   } else if (rect) {
-    ring_n_ = 0;  // the average restarts when the edges come back
-    ring_i_ = 0;
+    avg_alpha_.reset();  // the average restarts when the edges come back
+    avg_beta_.reset();
   }
   const double mm_per_px = c.camera.mu_p * -m.z_m / c.camera.f;  // (3.22) at the measured depth
   const int s = static_cast<int>(step_);

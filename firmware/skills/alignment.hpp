@@ -53,6 +53,15 @@ const char* to_string(AlignmentStep s);
 
 inline constexpr int kMaxAverageSamples = 32;
 
+/// Mean of the last `window` (≤ kMaxAverageSamples) values pushed.
+struct MovingAverage {
+  double ring[kMaxAverageSamples] = {};
+  int count = 0;
+  int next = 0;
+  void reset() { count = next = 0; }
+  double push(double value, int window);
+};
+
 struct AlignmentConfig {
   AlignmentObject object = AlignmentObject::rectangle;
   vision::CameraIntrinsics camera{};
@@ -114,17 +123,9 @@ class Alignment {
   AlignmentStep current() const { return step_; }
 
  private:
-  double average(double* ring, double value);
-  double average_size(double* ring, double value);
   AlignmentStep step_ = AlignmentStep::centre;
   int held_ = 0;
-  double ring_a_[kMaxAverageSamples] = {};
-  double ring_b_[kMaxAverageSamples] = {};
-  double ring_w_[kMaxAverageSamples] = {};
-  double ring_h_[kMaxAverageSamples] = {};
-  double ring_phi_[kMaxAverageSamples] = {};
-  int size_n_ = 0, size_i_ = 0;
-  int ring_n_ = 0, ring_i_ = 0;
+  MovingAverage avg_alpha_, avg_beta_, avg_w_, avg_h_, avg_phi_;
   // hill climbing (circle/ellipse)
   double dir_x_ = 1.0, dir_y_ = 1.0;
   double last_h_ = -1.0, last_w_ = -1.0;
