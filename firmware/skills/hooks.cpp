@@ -5,6 +5,7 @@
 
 #include "partitions/skill_hooks.hpp"
 #include "path/feedforward.hpp"
+#include "skills/probe_distance.hpp"
 #include "skills/registry.hpp"
 
 namespace visforce::skills {
@@ -20,6 +21,7 @@ using partitions::VisionContext;
 using partitions::VisionResult;
 
 constexpr int kThz = 5;
+constexpr bool kDebugAlways = false;  // true: publish the alignment features every image (logs)
 
 SkillParameters g_parameters{};
 
@@ -201,7 +203,9 @@ bool contour_vision_process(void* s, const VisionContext& ctx, VisionResult& r) 
   return true;
 }
 
-RelationCarry g_contour_relation;
+/// One carry for all variable-relation skills (only one runs at a time), so that camera
+/// positioning → lead-in → following hand the relation on.
+RelationCarry g_relation;
 
 void contour_control_finish(void* s, const ControlContext& ctx, const tff::ControllerOutput& controller,
                             SkillControlOutput& out) {
@@ -209,7 +213,7 @@ void contour_control_finish(void* s, const ControlContext& ctx, const tff::Contr
 }
 
 const SkillHooks kContourFollowing{
-    "contour_following", &g_contour_relation, &g_contour_vision, nullptr, nullptr, contour_control_finish,
+    "contour_following", &g_relation, &g_contour_vision, nullptr, nullptr, contour_control_finish,
     contour_vision_enter, contour_vision_process, skill_event_name};
 
 // ---------------- corners (chapter 7) ----------------
@@ -228,6 +232,7 @@ struct CornerVisionState {
   CornerVision vision;
   std::uint32_t path_index = 0;
   CornerPayload payload{};
+  TimeUs last_exposure_us = -1;
   double prev_ee_angle = 0.0;
   TimeUs prev_t = -1;
   double tf_angle_at_detection = 0.0;
@@ -235,7 +240,6 @@ struct CornerVisionState {
 CornerVisionState g_corner_vision;
 
 struct CornerControlState {
-  RelationCarry carry;
   CornerPlanner planner;
   std::uint32_t seen_corner = 0, seen_refine = 0;
   CornerState last_state = CornerState::normal;
@@ -243,8 +247,9 @@ struct CornerControlState {
 };
 CornerControlState g_corner_control;
 
-void corner_vision_enter(void* s, const VisionContext&) {
+void corner_vision_enter(void* s, const VisionContext& ctx) {
   auto& st = *static_cast<CornerVisionState*>(s);
+  if (continues_previous(st.last_exposure_us, ctx)) return;
   st.vision.reset();
   st.path_index = 0;
   st.payload = {};
@@ -258,6 +263,7 @@ bool corner_vision_process(void* s, const VisionContext& ctx, VisionResult& r) {
     return true;
   }
   st.vision.contour = contour_vision_config(ctx);
+  st.last_exposure_us = ctx.exposure_us;
   st.vision.corner = g_parameters.corner_vision;
   st.vision.corner.detector.scan = st.vision.contour.scan;
   const ContourImageInput in = image_input(ctx);
@@ -301,14 +307,17 @@ bool corner_vision_process(void* s, const VisionContext& ctx, VisionResult& r) {
 
 void corner_control_enter(void* s, const ControlContext& ctx) {
   auto& st = *static_cast<CornerControlState*>(s);
+  const bool continuing = g_relation.have && ctx.now_us - g_relation.last_now_us <= static_cast<TimeUs>(1.5e6 * ctx.dt_s);
   st.planner.reset();
   st.planner.config = g_parameters.corner;
   st.v_spec = ctx.spec != nullptr ? ctx.spec->dir[0].velocity : 0.0;
   if (st.v_spec > 0.0) st.planner.config.v_normal = st.v_spec;
   st.planner.config.r_t = ctx.config->tool.radius_mm;
   st.planner.config.k_tool = ctx.config->tool.compliance_mm_n > 0.0 ? 1.0 / ctx.config->tool.compliance_mm_n : 0.0;
-  st.seen_corner = st.seen_refine = 0;
-  st.last_state = CornerState::normal;
+  if (!continuing) {
+    st.seen_corner = st.seen_refine = 0;
+    st.last_state = CornerState::normal;
+  }
 }
 
 void corner_control_prepare(void* s, const ControlContext& ctx, tff::TaskInputs& inputs, SkillControlOutput& out) {
@@ -329,8 +338,11 @@ void corner_control_prepare(void* s, const ControlContext& ctx, tff::TaskInputs&
       in.event.vertex = Vec2(p.vertex_x, p.vertex_y);
       in.event.turn = p.turn;
       in.event.theta_before = p.theta_before;
-      if (p.corner_id != st.seen_corner) out.add_event(kEventCornerDetected, p.turn);
-      else out.add_event(kEventCornerRefined, 0.0);
+      if (p.corner_id != st.seen_corner) {
+        out.add_event(kEventCornerDetected, p.turn);
+      } else {
+        out.add_event(kEventCornerRefined, (in.event.offset_corner - st.planner.corner().offset_corner).norm());
+      }
       st.seen_corner = p.corner_id;
       st.seen_refine = p.refine_id;
     }
@@ -349,7 +361,28 @@ void corner_control_prepare(void* s, const ControlContext& ctx, tff::TaskInputs&
 
 void corner_control_finish(void* s, const ControlContext& ctx, const tff::ControllerOutput& controller,
                            SkillControlOutput& out) {
-  end_effector_rotation(static_cast<CornerControlState*>(s)->carry, ctx, controller, true, out);
+  auto& st = *static_cast<CornerControlState*>(s);
+  end_effector_rotation(g_relation, ctx, controller, true, out);
+  const bool seen = ctx.vision != nullptr && ctx.vision_info.usable() && ctx.vision->contour.valid;
+  const CornerState cs = st.planner.state();
+  if (seen || (cs != CornerState::slow_down && cs != CornerState::corner && cs != CornerState::speed_up)) return;
+  // §7.3: past the corner the camera has no contour under it; turn the end effector fast so
+  // that the optical axis goes to the edge after the corner, known from the detection.
+  const Pose T_abs_tf = out.set_relation ? ctx.T_abs_ee * out.T_ee_tf : ctx.T_abs_tf;
+  const Pose T_abs_cam = ctx.T_abs_ee * ctx.config->camera.T_ee_cam;
+  const DoubleContactGeometry g = geometry_at_depth(T_abs_tf, T_abs_cam, ctx.config->camera.contour_depth_mm);
+  const CornerEvent& c = st.planner.corner();
+  const double travel = c.theta_before + path::object_side(task_z_up(T_abs_tf)) * 1.5707963267948966;
+  const Vec2 A(T_abs_tf.translation().x(), T_abs_tf.translation().y());
+  const Vec2 target = corner_steering_target(A, g.r_AB.norm(), c.vertex, travel + c.turn);
+  const double err = vision::wrap_angle(std::atan2(target.y() - A.y(), target.x() - A.x()) -
+                                        std::atan2(g.r_AB.y(), g.r_AB.x()));
+  double w = g_parameters.corner.K_steer * err;
+  const double lim = g_parameters.contour_control.max_omega_vs;
+  w = w > lim ? lim : (w < -lim ? -lim : w);
+  out.ee_omega_z = task_z_up(T_abs_tf) * w;
+  const double rate = controller.V_tf_cmd(5) + out.V_tf_add(5) - out.ee_omega_z;
+  g_relation.next_T_ee_tf = turned_about_z(ctx.T_abs_ee.inverse() * T_abs_tf, rate * ctx.dt_s);
 }
 
 const SkillHooks kCornerFollowing{
@@ -357,6 +390,10 @@ const SkillHooks kCornerFollowing{
     corner_control_finish, corner_vision_enter, corner_vision_process, skill_event_name};
 
 // ---------------- camera positioning (§8.2, SUBTASK 1.8) ----------------
+
+struct PositioningPayload {
+  double search_x_mm = 0.0;  ///< where to move the optical axis along the camera x axis (search)
+};
 
 struct PositioningVisionState {
   ContourVision vision;
@@ -374,6 +411,19 @@ bool positioning_vision_process(void* s, const VisionContext& ctx, VisionResult&
   const ContourVisionResult c = st.vision.measure(ctx.image, image_input(ctx), coc);
   fill_contour(c, st.vision.config.depth_mm, r);
   if (!c.contour_valid) {
+    // No contour under the camera (§4.5.1, 1.2: search the edge): is the optical axis over
+    // the dark object or over the background? The search moves it across the edge.
+    const vision::ImageView& im = ctx.image;
+    long sum = 0;
+    int n = 0;
+    for (int v = im.height() / 2 - 2; v <= im.height() / 2 + 2; ++v)
+      for (int u = 0; u < im.width(); ++u, ++n) sum += im.at(u, v);
+    const double mean = n > 0 ? static_cast<double>(sum) / n : 255.0;
+    const bool over_object = mean < vision::kDefaultThreshold;
+    const bool object_left = ctx.config->vision.object_side == partitions::ObjectSide::left;
+    PositioningPayload p;
+    p.search_x_mm = (over_object == object_left ? 1.0 : -1.0) * g_parameters.search_step_mm;
+    put_payload(r, p);
     r.status = partitions::VisionStatus::scan_failed;
     return true;
   }
@@ -393,15 +443,27 @@ bool positioning_vision_process(void* s, const VisionContext& ctx, VisionResult&
   return true;
 }
 
-RelationCarry g_positioning_relation;
-
 void positioning_control_finish(void* s, const ControlContext& ctx, const tff::ControllerOutput& controller,
                                 SkillControlOutput& out) {
   end_effector_rotation(*static_cast<RelationCarry*>(s), ctx, controller, false, out);
+  PositioningPayload p;
+  if (ctx.vision != nullptr && ctx.vision_info.usable() && !ctx.vision->contour.valid && get_payload(*ctx.vision, p)) {
+    // Search: turn the end effector as if the contour were seen at search_x_mm (6.4).
+    ContourControlConfig cfg = g_parameters.contour_control;
+    cfg.depth_mm = ctx.config->camera.contour_depth_mm;
+    cfg.use_omega2 = false;
+    ContourSighting seen;
+    seen.valid = true;
+    seen.x_cam_mm = p.search_x_mm;
+    const Pose T_abs_tf = out.set_relation ? ctx.T_abs_ee * out.T_ee_tf : ctx.T_abs_tf;
+    const ContourControlOutput w =
+        contour_rotation(cfg, controller.V_tf_cmd, seen, T_abs_tf, ctx.T_abs_ee * ctx.config->camera.T_ee_cam);
+    out.ee_omega_z = task_z_up(T_abs_tf) * w.omega_vs;
+  }
 }
 
 const SkillHooks kCameraPositioning{
-    "camera_positioning", &g_positioning_relation, &g_positioning_vision, nullptr, nullptr, positioning_control_finish,
+    "camera_positioning", &g_relation, &g_positioning_vision, nullptr, nullptr, positioning_control_finish,
     nullptr, positioning_vision_process, skill_event_name};
 
 // ---------------- 3D alignment (chapter 5) ----------------
@@ -439,12 +501,14 @@ bool alignment_vision_process(void* s, const VisionContext& ctx, VisionResult& r
   p.done = o.done;
   p.valid = o.m.valid;
   put_payload(r, p);
-  // Features for until-conditions (camera frame = task frame): the remaining errors.
-  if (o.m.valid) {
+  // Features for until-conditions (camera frame = task frame), published once the four steps
+  // have ended (every end condition held for hold_samples images): a program's until-clause
+  // on them then fires on the skill's own global end condition, not on a lucky noisy image.
+  if (o.m.valid && (o.done || kDebugAlways)) {
     const double mm_per_px = st.alignment.config.camera.mu_p * -o.m.z_m / st.alignment.config.camera.f;
     r.feature[0] = -o.m.e_x_px * mm_per_px;
     r.feature[1] = -o.m.e_y_px * mm_per_px;
-    r.feature[2] = o.m.z_m - st.alignment.config.z_d;
+    r.feature[2] = o.m.z_m;  // the object plane's depth (5.4)
     r.feature[3] = o.m.tilt_x;
     r.feature[4] = o.m.tilt_y;
     r.feature[5] = o.m.phi;
@@ -484,34 +548,44 @@ struct GuardedPayload {
   double distance_mm = 0.0;
 };
 
-bool guarded_vision_process(void*, const VisionContext& ctx, VisionResult& r) {
-  const SkillParameters& p = g_parameters;
-  // The object's edge along the approach line from the probe tip: an ISEF scan of one line.
-  vision::ScanConfig sc = ctx.config->vision.scan;
-  const vision::CameraIntrinsics cam = sub_image_camera(*ctx.config, ctx.window_u0, ctx.window_v0);
-  sc.principal = {cam.c_x, cam.c_y};
-  sc.frame.u_c = p.probe_u;
-  sc.frame.v_c = p.probe_v;
-  // Scan lines across the approach direction, the line frame's a axis along it.
-  sc.frame.angle = std::atan2(p.approach_dir_y, p.approach_dir_x);
-  sc.orient_by_polarity = true;
-  const vision::ContourScan scan = vision::scan_contour(ctx.image, sc);
-  GuardedPayload g;
-  if (scan.ok()) {
-    // Distance along the approach direction from the tip to the edge line (pixels).
-    const double tip_x = p.probe_u - cam.c_x, tip_y = cam.c_y - p.probe_v;
-    const double nx = std::cos(scan.tangent.theta), ny = std::sin(scan.tangent.theta);
-    const double along = p.approach_dir_x * nx + p.approach_dir_y * ny;
-    if (std::abs(along) > 1e-3) {
-      const double px = ((scan.tangent.point_x - tip_x) * nx + (scan.tangent.point_y - tip_y) * ny) / along;
-      const double mm_per_px = p.guarded_mm_per_px > 0.0 ? p.guarded_mm_per_px
-                                                         : cam.mu_p * -ctx.config->camera.contour_depth_mm / cam.f;
-      g.visible = true;
-      g.distance_mm = px * mm_per_px;
-    }
+/// The shared force + vision axis of a guarded approach (a1): the first axial force direction
+/// with a vision term, or -1.
+int shared_axis(const tff::SubtaskSpec* spec) {
+  if (spec == nullptr) return -1;
+  for (int i = 0; i < 3; ++i) {
+    if (spec->dir[i].type == tff::ControlType::force && spec->dir[i].shared_vision) return i;
   }
+  return -1;
+}
+
+bool guarded_vision_process(void*, const VisionContext& ctx, VisionResult& r) {
+  GuardedPayload g;
+  const int axis = shared_axis(ctx.spec);
+  if (!ctx.pose_valid || axis < 0) {
+    put_payload(r, g);
+    if (!ctx.pose_valid) r.status = partitions::VisionStatus::no_pose;
+    return true;
+  }
+  // Where the probe and the approach direction appear: the tool centre and the task axis
+  // through the hand-eye calibration. (3.22)
+  const FirmwareConfig& cfg = *ctx.config;
+  const vision::CameraIntrinsics cam = sub_image_camera(cfg, ctx.window_u0, ctx.window_v0);
+  const Pose T_cam_tcp = cfg.camera.T_ee_cam.inverse() * cfg.tool.T_ee_tcp;
+  const Pose T_cam_tf = ctx.T_abs_cam.inverse() * ctx.pose.T_abs_ee * ctx.pose.T_ee_tf;
+  const auto tip = vision::project(cam, T_cam_tcp.translation());
+  if (!tip.ok()) {
+    put_payload(r, g);
+    return true;
+  }
+  const Vec3 d = T_cam_tf.linear().col(axis);
+  const ProbeGap gap = probe_gap(ctx.image, vision::to_u(cam, tip->x_p), vision::to_v(cam, tip->y_p), d.x(), -d.y());
+  const double mm_per_px = cam.mu_p * -T_cam_tcp.translation().z() / cam.f;
+  g.visible = gap.visible;
+  g.distance_mm = gap.gap_px * mm_per_px;
   put_payload(r, g);
-  r.scan_lines = static_cast<std::uint16_t>(sc.n_lines);
+  r.feature[axis] = -g.distance_mm;  // the frame relative to the object (Table 3.1 sense)
+  r.feature_valid[axis] = g.visible;
+  r.scan_lines = static_cast<std::uint16_t>(ProbeGapConfig{}.rays);
   return true;
 }
 
@@ -529,7 +603,10 @@ void guarded_control_finish(void*, const ControlContext& ctx, const tff::Control
     cfg.k_inv = d.force.compliance;
     cfg.F_d = d.force.setpoint;
     cfg.K_vs = d.vision.gain;
-    const GuardedApproachOutput o = guarded_approach(cfg, ctx.W_tf(i), have && g.visible, g.distance_mm);  // (4.1)
+    // The distance still to go: the programmed feature set-point is the frame relative to the
+    // object where the vision part stops (f^d − f^m with f^m = −distance).
+    const double to_go = g.distance_mm + d.vision.setpoint;
+    const GuardedApproachOutput o = guarded_approach(cfg, ctx.W_tf(i), have && g.visible, to_go);  // (4.1)
     out.V_tf_add(i) = o.v_vision - controller.dir[i].vision_term;
     if (o.capped) out.add_event(kEventVisionCapped, 1.0);
   }

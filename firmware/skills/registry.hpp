@@ -35,6 +35,9 @@ struct SkillParameters {
   int curvature_m = 9;                     ///< m of (6.19)
   vision::CurvatureConfig curvature{};
   bool compliance_in_feedforward = true;   ///< (6.21)
+  /// camera_positioning without a contour in view: the optical axis is moved as if the contour
+  /// were seen this far along the camera x axis, towards the edge (mm).
+  double search_step_mm = 4.0;
   double max_log_x_cam_mm = 5.0;
   // corners (chapter 7)
   CornerPlannerConfig corner{};
@@ -42,13 +45,7 @@ struct SkillParameters {
   // 3D alignment (chapter 5)
   AlignmentConfig alignment{};
   // guarded approach (§8.3)
-  GuardedApproachConfig guarded{};
-  /// Where the probe tip appears in the grabbed sub-image (pixels) and the image direction of
-  /// the approach (unit, image-plane x right / y up): the distance is measured from the tip to
-  /// the object's edge along it.
-  double probe_u = 64.0, probe_v = 100.0;
-  double approach_dir_x = 0.0, approach_dir_y = 1.0;
-  double guarded_mm_per_px = 0.0;  ///< ≤ 0: from the contour depth (3.22)
+  GuardedApproachConfig guarded{};  ///< the cap (v_vs_max); K and F^d come from the program
   // edge following (§8.4)
   EdgeFeatureConfig edge{};
 };
