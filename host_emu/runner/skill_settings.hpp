@@ -2,7 +2,7 @@
 // The scenario section [firmware.skills]: the skill layer's own parameters
 // (skills::SkillParameters, firmware/skills/registry.hpp) by dotted keys that mirror the struct,
 // e.g. `contour_control.K_vs = 3.0`, `curvature_m = 11`, `corner.v_corner = 10.0`,
-// `alignment.K_tilt = 0.8`, `guarded.v_vs_max = 60.0`, `probe_u = 160.0`.
+// `alignment.K_tilt = 0.8`, `guarded.v_vs_max = 60.0`, `search_step_mm = 4.0`.
 
 #include <string>
 #include <utility>
