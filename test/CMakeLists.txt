@@ -10,3 +10,9 @@ add_subdirectory(unit)
 add_subdirectory(tools)
 add_subdirectory(timing)
 add_subdirectory(fuzz)
+add_subdirectory(scenario)
+
+# The skills' scenario tests (test/scenario/skill_scenarios.cmake): `visforce-emu run` + checks.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenario/skill_scenarios.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/scenario/skill_scenarios.cmake)
+endif()
