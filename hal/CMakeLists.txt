@@ -11,6 +11,7 @@ visforce_hal_module(visforce_hal_interfaces
 
 add_subdirectory(kuka361)
 add_subdirectory(schunk)
+add_subdirectory(replay)
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(posix)
 endif()
@@ -29,6 +30,7 @@ visforce_header_check(visforce_hal_header_check
     ${PROJECT_SOURCE_DIR}/hal/include/visforce/hal/*.hpp
     ${PROJECT_SOURCE_DIR}/hal/schunk/*.hpp
     ${PROJECT_SOURCE_DIR}/hal/kuka361/*.hpp
+    ${PROJECT_SOURCE_DIR}/hal/replay/*.hpp
     # register-free parts only: the drivers themselves need the Cortex-M7 (cross build)
     ${PROJECT_SOURCE_DIR}/hal/board/stm32h743/fdcan_layout.hpp
     ${PROJECT_SOURCE_DIR}/hal/board/stm32h743/ad5754r.hpp)

@@ -4,4 +4,5 @@
 # visforce::emu.
 add_subdirectory(plant)
 add_subdirectory(sensors)
+add_subdirectory(pil)
 add_subdirectory(runner)

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   bool realtime = false, no_plots = false, quiet = false;
   std::uint64_t seed = 0;
   std::uint32_t extra_control = 0, extra_vision = 0;
+  std::string record_io;
   CLI::App* run = app.add_subcommand("run", "run a scenario and write summary.json, CSV logs, can.log and plots into DIR");
   run->add_option("scenario", scenario, "scenario file (host_emu/scenarios/*.toml)")->required();
   run->add_option("--out", out, "output directory (created)")->required();
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", quiet, "no progress line");
   run->add_option("--extra-control-us", extra_control, "lockstep: extra execution time charged to every control step");
   run->add_option("--extra-vision-us", extra_vision, "lockstep: extra execution time charged to every vision step");
+  run->add_option("--record-io", record_io, "lockstep: record the partitions' HAL calls and outputs into this folder (docs/timing.md, PIL)");
 
   std::string check_scenario;
   std::vector<std::string> check_sets;
@@ -87,6 +89,7 @@ int main(int argc, char** argv) {
     opt.progress = !quiet;
     opt.control_extra_us = extra_control;
     opt.vision_extra_us = extra_vision;
+    opt.record_io_dir = record_io;
     const visforce::emu::RunOutcome r = visforce::emu::run_scenario(s, opt);
     const auto& j = r.summary;
     std::printf("%s: %s (%s); %.1f s simulated in %.2f s (%.0fx real time); distance %.0f mm",

@@ -16,6 +16,7 @@
 #include "hal/posix/posix_clock.hpp"
 #include "partitions/control_partition.hpp"
 #include "partitions/vision_partition.hpp"
+#include "pil/io_recorder.hpp"
 #include "runner/emu_hal.hpp"
 #include "runner/firmware_setup.hpp"
 #include "runner/recorder.hpp"
@@ -79,8 +80,15 @@ class Emulation {
     dev_ = std::make_unique<EmuDevices>(s, *world_);
     setup_ = make_firmware_setup(s, world_->window(), start_contour_depth(s, *world_));
     ch_ = std::make_unique<partitions::Channels>();
-    control_ = std::make_unique<partitions::ControlPartition>(dev_->hal(), *ch_, setup_.config, setup_.devices);
-    vision_ = std::make_unique<partitions::VisionPartition>(dev_->hal(), *ch_, setup_.config);
+    if (!opt.record_io_dir.empty()) {
+      if (opt.realtime) throw ScenarioError("--record-io records lockstep runs only");
+      const auto period_us = [](double hz) { return static_cast<std::uint32_t>(std::llround(1e6 / hz)); };
+      io_ = std::make_unique<pil::IoRecorder>(
+          opt.record_io_dir, dev_->hal(), setup_.config, setup_.devices,
+          pil::RecordingInfo{s.name, period_us(setup_.config.control.rate_hz), period_us(setup_.config.vision.rate_hz)});
+    }
+    control_ = std::make_unique<partitions::ControlPartition>(io_ ? io_->control_hal() : dev_->hal(), *ch_, setup_.config, setup_.devices);
+    vision_ = std::make_unique<partitions::VisionPartition>(io_ ? io_->vision_hal() : dev_->hal(), *ch_, setup_.config);
     rec_ = std::make_unique<Recorder>(opt.out_dir, s, setup_, *ch_);
     rec_->control_costs.extra_us = opt.control_extra_us;
     rec_->vision_costs.extra_us = opt.vision_extra_us;
@@ -105,6 +113,7 @@ class Emulation {
     } else {
       run_lockstep();
     }
+    if (io_) io_->finish();
     wall_s_ = seconds_since(t0);
     rec_->finish();
     RunOutcome out = summarise();
@@ -230,14 +239,18 @@ class Emulation {
         service_camera(t, cam);
         if (vision_time(vision_k) <= t) {
           const auto h0 = Clock::now();
+          if (io_) io_->begin_vision(t);
           vision_->step(t);
+          if (io_) io_->end_vision(*vision_);
           host_.vision_us.add(seconds_since(h0) * 1e6);
           ++vision_k;
         }
       }
       if (next_control <= t) {
         const auto h0 = Clock::now();
+        if (io_) io_->begin_control(t);
         control_->step(t);
+        if (io_) io_->end_control(*control_);
         host_.control_us.add(seconds_since(h0) * 1e6);
         apply_at = t + control_cost_us(rec_->control_costs, control_->last_record());
         next_control += control_period_us_;
@@ -491,6 +504,7 @@ class Emulation {
   std::unique_ptr<EmuDevices> dev_;
   FirmwareSetup setup_;
   std::unique_ptr<partitions::Channels> ch_;
+  std::unique_ptr<pil::IoRecorder> io_;  // before the partitions: they hold its HAL bundles
   std::unique_ptr<partitions::ControlPartition> control_;
   std::unique_ptr<partitions::VisionPartition> vision_;
   std::unique_ptr<Recorder> rec_;

@@ -35,6 +35,7 @@ struct RunOptions {
   std::string plot_script;            ///< tools/scripts/plot_run.py (empty: the built-in path)
   std::uint32_t control_extra_us = 0; ///< lockstep: extra execution time charged per control step
   std::uint32_t vision_extra_us = 0;  ///< lockstep: extra execution time charged per vision step
+  std::string record_io_dir;          ///< lockstep: record the partitions' I/O here (host_emu/pil)
 };
 
 struct RunOutcome {

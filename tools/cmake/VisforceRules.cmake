@@ -162,6 +162,7 @@ set(VISFORCE_RULES_DIRS
   ${PROJECT_SOURCE_DIR}/hal/include
   ${PROJECT_SOURCE_DIR}/hal/kuka361
   ${PROJECT_SOURCE_DIR}/hal/schunk
+  ${PROJECT_SOURCE_DIR}/hal/replay
   ${PROJECT_SOURCE_DIR}/hal/board/stm32h743)
 
 function(visforce_firmware_rules_check)
