@@ -83,6 +83,21 @@ class GroupStream {
   ReplayError error_ = ReplayError::ok;
 };
 
+/// Cost of the partition steps alone (not the reading of their groups), in the units of the
+/// clock given to ReplayRig::set_step_clock (core clock cycles on the board).
+struct StepCost {
+  std::uint32_t steps = 0;
+  std::uint64_t total = 0;
+  std::uint64_t min = 0;
+  std::uint64_t max = 0;
+  void add(std::uint64_t v) {
+    if (steps == 0 || v < min) min = v;
+    if (v > max) max = v;
+    total += v;
+    ++steps;
+  }
+};
+
 /// What setup.bin carries, in storage the caller places (static on the board).
 struct ReplaySetup {
   SetupHeader header{};
@@ -114,6 +129,14 @@ class ReplayRig {
   /// The host order: vision steps as soon as their control_before is reached, control steps
   /// otherwise, until both streams end (or `max_control` control steps, 0: all).
   ReplayError run_lockstep(ReplaySink& control_sink, ReplaySink& vision_sink, std::uint32_t max_control = 0);
+
+  /// Monotonic counters read before and after each control / vision step (null: not timed).
+  void set_step_clocks(std::uint64_t (*control_ticks)(), std::uint64_t (*vision_ticks)()) {
+    control_ticks_ = control_ticks;
+    vision_ticks_ = vision_ticks;
+  }
+  const StepCost& control_cost() const { return control_cost_; }
+  const StepCost& vision_cost() const { return vision_cost_; }
 
   /// The next vision group's control_before, or -1 when there is none.
   std::int64_t next_vision_due();
@@ -147,6 +170,10 @@ class ReplayRig {
   std::atomic<std::uint32_t> mismatched_{0};
   std::uint32_t vision_done_ = 0;
   std::uint32_t late_ = 0;
+  std::uint64_t (*control_ticks_)() = nullptr;
+  std::uint64_t (*vision_ticks_)() = nullptr;
+  StepCost control_cost_{};
+  StepCost vision_cost_{};
 };
 
 }  // namespace visforce::hal::replay

@@ -124,3 +124,38 @@ visforce_target_test(target.step_instruction_counts
           --expect-steps fk kinematics dls_solve dls_solve_damped task_twist force_pipeline
                          safety_check stage_monitor isef_scan tangent_fit contour_geometry
                          curvature relative_area)
+
+# Processor in the loop of both partitions (docs/timing.md): visforce-pil.elf replays a recording
+# of an emulator run (hal/replay) under the board's SysTick run loop and writes the outputs;
+# run_pil_replay.py records sine_feedforward with the host build's visforce-emu, replays it on the
+# host (visforce-replay) and on QEMU, and compares the two with tools/scripts/pil_compare.py.
+set(mps2_dir ${PROJECT_SOURCE_DIR}/hal/board/mps2_an500)
+add_executable(visforce-pil
+  pil_firmware.cpp
+  ${board_dir}/startup.cpp
+  ${board_dir}/runtime_stubs.cpp
+  ${board_dir}/semihosting.cpp
+  ${board_dir}/run_loop.cpp
+  ${mps2_dir}/board.cpp
+  ${mps2_dir}/uart_cmsdk.cpp)
+target_include_directories(visforce-pil PRIVATE ${board_dir} ${mps2_dir})
+target_link_libraries(visforce-pil PRIVATE visforce_hal_replay visforce_firmware_flags)
+visforce_firmware_image(visforce-pil
+  LINKER_SCRIPT ${mps2_dir}/memory.ld
+  LINKER_INCLUDE_DIRS ${board_dir}
+  REGIONS "FLASH=0x00000000:0x200000" "RAM=0x20000000:0x80000" "EXTRAM=0x60000000:0x800000")
+
+# The host tools come from the host preset's build (tools/test.sh builds it first).
+set(VISFORCE_HOST_BIN_DIR ${PROJECT_SOURCE_DIR}/build/host/bin CACHE PATH
+    "bin folder of a host build (visforce-emu, visforce-replay) for the PIL replay test")
+visforce_target_test(target.pil_replay
+  REQUIRES QEMU_SYSTEM_ARM
+  MESSAGE "qemu-system-arm not found; install qemu-system-arm for the processor-in-the-loop replay"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_pil_replay.py
+          --qemu ${QEMU_SYSTEM_ARM} --machine ${VISFORCE_QEMU_MACHINE}
+          --elf $<TARGET_FILE:visforce-pil> --host-bin ${VISFORCE_HOST_BIN_DIR}
+          --scenario ${PROJECT_SOURCE_DIR}/host_emu/scenarios/sine_feedforward.toml
+          --compare ${PROJECT_SOURCE_DIR}/tools/scripts/pil_compare.py
+          --work ${CMAKE_CURRENT_BINARY_DIR}/pil_replay)
+# Without a host build the script reports SKIPPED (the recording needs the host emulator).
+set_tests_properties(target.pil_replay PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")

@@ -103,3 +103,43 @@ if(NOT VISFORCE_BUDGET_SKIP)
   set_tests_properties(timing.instructions.over_budget_is_caught PROPERTIES
     LABELS "timing" TIMEOUT 120 WILL_FAIL TRUE)
 endif()
+
+# ---- Recorded inputs (docs/timing.md, "Recorded inputs" and "Processor in the loop") ----
+# The fixture records the partitions' I/O of the first 10.5 s of sine_feedforward with the
+# emulator (a fresh recording on every test run; about 6 MB, 0.3 s); the host replay must
+# reproduce the emulator's outputs to the bit; the instruction budgets and the benchmark of the
+# control and vision steps run on it.
+set(pil_recording ${CMAKE_CURRENT_BINARY_DIR}/pil_recording)
+add_test(NAME timing.pil_record
+  COMMAND visforce-emu run ${PROJECT_SOURCE_DIR}/host_emu/scenarios/sine_feedforward.toml
+          --out ${CMAKE_CURRENT_BINARY_DIR}/pil_run --set scenario.duration_s=10.5 --no-plots --quiet
+          --record-io ${pil_recording})
+set_tests_properties(timing.pil_record PROPERTIES LABELS "timing" TIMEOUT 120 FIXTURES_SETUP pil_recording)
+add_test(NAME timing.pil_host_replay
+  COMMAND visforce-replay ${pil_recording} --out ${CMAKE_CURRENT_BINARY_DIR}/pil_host_replay)
+set_tests_properties(timing.pil_host_replay PROPERTIES LABELS "timing" TIMEOUT 120
+  FIXTURES_REQUIRED pil_recording FIXTURES_SETUP pil_host_replay)
+add_test(NAME timing.pil_host_replay_matches_emulator
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/scripts/pil_compare.py
+          --reference ${pil_recording} --candidate ${CMAKE_CURRENT_BINARY_DIR}/pil_host_replay --tolerance 0
+          --min-control 1000 --min-vision 250)
+set_tests_properties(timing.pil_host_replay_matches_emulator PROPERTIES LABELS "timing" TIMEOUT 120
+  FIXTURES_REQUIRED "pil_recording;pil_host_replay")
+
+add_executable(callgrind_replay callgrind_replay.cpp)
+target_compile_options(callgrind_replay PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
+target_include_directories(callgrind_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(callgrind_replay PRIVATE visforce_hal_replay visforce_skills)
+if(TARGET bench_replay)
+  target_include_directories(bench_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(bench_replay PRIVATE visforce_hal_replay)
+  set_tests_properties(timing.bench_replay.smoke PROPERTIES FIXTURES_REQUIRED pil_recording
+    ENVIRONMENT VISFORCE_PIL_RECORDING=${pil_recording})
+endif()
+# The steps of the contour following (from 1.5 s on): 800 control steps, 200 vision steps.
+visforce_instruction_budget(control_step_recorded ITERATIONS 800
+  COMMAND $<TARGET_FILE:callgrind_replay> ${pil_recording} control {n} --from-s 1.5)
+visforce_instruction_budget(vision_step_recorded ITERATIONS 200
+  COMMAND $<TARGET_FILE:callgrind_replay> ${pil_recording} vision {n} --from-s 1.5)
+set_tests_properties(timing.instructions.control_step_recorded timing.instructions.vision_step_recorded
+  PROPERTIES FIXTURES_REQUIRED pil_recording)

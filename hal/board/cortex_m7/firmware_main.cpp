@@ -69,8 +69,8 @@ void control_step(std::int64_t now_us) { g_fw.control.step(now_us); }
 void vision_step(std::int64_t now_us) { g_fw.vision.step(now_us); }
 
 // Periods in ms of the 1 kHz time base; budgets in µs (see docs/porting.md).
-visforce::board::RateTask g_control_task{"control", control_step, 10, 2000, {}};
-visforce::board::RateTask g_vision_task{"vision", vision_step, 40, 20000, {}};
+visforce::board::RateTask g_control_task{"control", control_step, 10, 2000, {}, 0};
+visforce::board::RateTask g_vision_task{"vision", vision_step, 40, 20000, {}, 0};
 
 void report(const visforce::board::RateTask& task) {
   visforce::board::Text<160> line;

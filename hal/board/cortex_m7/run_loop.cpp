@@ -57,6 +57,17 @@ std::int64_t now_us() {
   return static_cast<std::int64_t>(ms) * 1000 + (g_reload - val) / g_ticks_per_us;
 }
 
+std::uint64_t now_ticks() {
+  using namespace cm7;
+  std::uint32_t ms = 0;
+  std::uint32_t val = 0;
+  do {
+    ms = g_ms.load(std::memory_order_acquire);
+    val = reg(kSysTickVal);
+  } while (ms != g_ms.load(std::memory_order_acquire));
+  return static_cast<std::uint64_t>(ms) * (g_reload + 1u) + (g_reload - val);
+}
+
 void run_background(std::uint32_t control_runs) {
   for (;;) {
     if (control_runs != 0u && g_control != nullptr && g_control->stats.runs >= control_runs) return;
@@ -81,14 +92,14 @@ extern "C" void PendSV_Handler();
 
 extern "C" void SysTick_Handler() {
   const std::uint32_t ms = run_loop::g_ms.fetch_add(1u, std::memory_order_acq_rel) + 1u;
-  if (run_loop::g_control != nullptr && ms % run_loop::g_control->period_ms == 0u) {
+  if (run_loop::g_control != nullptr && ms % run_loop::g_control->period_ms == run_loop::g_control->phase_ms) {
     if (run_loop::g_control_busy.load()) {
       ++run_loop::g_control->stats.slips;
     } else {
       visforce::board::cm7::reg(visforce::board::cm7::kScbIcsr) = visforce::board::cm7::kIcsrPendSvSet;
     }
   }
-  if (run_loop::g_background != nullptr && ms % run_loop::g_background->period_ms == 0u) {
+  if (run_loop::g_background != nullptr && ms % run_loop::g_background->period_ms == run_loop::g_background->phase_ms) {
     if (run_loop::g_background_busy.load() || run_loop::g_background_released.load()) {
       ++run_loop::g_background->stats.slips;
     }

@@ -25,6 +25,9 @@ struct RateTask {
   std::uint32_t period_ms;
   std::uint32_t budget_us;
   TaskStats stats;
+  /// Released at the ticks where ms % period_ms == phase_ms (0: on the period). The PIL image
+  /// (test/target/pil_firmware.cpp) shifts vision by it to replay the emulator's order.
+  std::uint32_t phase_ms = 0;
 };
 
 namespace run_loop {
@@ -35,6 +38,10 @@ void start(std::uint32_t cpu_hz, RateTask* control, RateTask* background);
 
 /// Monotonic time since start(), in microseconds.
 std::int64_t now_us();
+
+/// Monotonic time since start() in core clock cycles (SysTick resolution). Under QEMU's
+/// -icount shift=S a cycle is cpu_hz⁻¹ of virtual time, i.e. 10⁹ / (2^S · cpu_hz) instructions.
+std::uint64_t now_ticks();
 
 /// Runs the background task whenever it is released, sleeping otherwise, until the control
 /// task has run `control_runs` times (0: forever).
