@@ -92,7 +92,7 @@ def parse_map(text: str):
     kind = None
     pending_out = None
     pending_in = None
-    sections: list[list] = []  # [name, kind, size, attributed]
+    sections: list[list] = []  # [name, kind, size, attributed, end address of the last input]
 
     def set_output(name: str, size: int):
         if name in RESERVED:
@@ -101,10 +101,17 @@ def parse_map(text: str):
         k = OUTPUT_KIND.get(name)
         if k is not None:
             out_sizes[k] += size
-            sections.append([name, k, size, 0])
+            sections.append([name, k, size, 0, 0])
         return k
 
-    def add(k: str, size: int, obj: str | None) -> None:
+    def add(k: str, addr: int, size: int, obj: str | None) -> None:
+        # Merged string sections (SHF_MERGE, "size before relaxing") may be listed with their
+        # size before merging at an address the next input section shares: count only the
+        # bytes beyond what the previous inputs already cover.
+        end = sections[-1][4]
+        if addr < end:
+            size = max(0, addr + size - end)
+        sections[-1][4] = max(end, addr + size)
         if size == 0:
             return
         per_module["(alignment fill)" if obj is None else module_of(obj.strip())][k] += size
@@ -135,19 +142,19 @@ def parse_map(text: str):
             m = ADDR_SIZE.match(line)
             name, pending_in = pending_in, None
             if m and m.group(3):
-                add(kind, int(m.group(2), 16), m.group(3))
+                add(kind, int(m.group(1), 16), int(m.group(2), 16), m.group(3))
                 continue
         m = INPUT.match(line)
         if m:
             if m.group(1) == "*fill*":
-                add(kind, int(m.group(3), 16), None)
+                add(kind, int(m.group(2), 16), int(m.group(3), 16), None)
             elif m.group(4):
-                add(kind, int(m.group(3), 16), m.group(4))
+                add(kind, int(m.group(2), 16), int(m.group(3), 16), m.group(4))
             continue
         m = INPUT_NAME_ONLY.match(line)
         if m:
             pending_in = m.group(1)
-    for name, k, size, attributed in sections:
+    for name, k, size, attributed, _end in sections:
         gap = size - attributed
         if gap < 0 or gap > max(64, size // 100):
             raise ValueError(f"output section {name}: {size} bytes, {attributed} attributed to input "
