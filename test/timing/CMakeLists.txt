@@ -125,6 +125,18 @@ add_test(NAME timing.pil_host_replay_matches_emulator
           --min-control 1000 --min-vision 250)
 set_tests_properties(timing.pil_host_replay_matches_emulator PROPERTIES LABELS "timing" TIMEOUT 120
   FIXTURES_REQUIRED "pil_recording;pil_host_replay")
+# The comparer must notice a different run: the same 10.5 s with another noise seed.
+add_test(NAME timing.pil_record_other_seed
+  COMMAND visforce-emu run ${PROJECT_SOURCE_DIR}/host_emu/scenarios/sine_feedforward.toml
+          --out ${CMAKE_CURRENT_BINARY_DIR}/pil_run_seed2 --set scenario.duration_s=10.5 --seed 2 --no-plots --quiet
+          --record-io ${CMAKE_CURRENT_BINARY_DIR}/pil_recording_seed2)
+set_tests_properties(timing.pil_record_other_seed PROPERTIES LABELS "timing" TIMEOUT 120
+  FIXTURES_SETUP pil_recording_seed2)
+add_test(NAME timing.pil_compare_rejects_another_run
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/scripts/pil_compare.py
+          --reference ${pil_recording} --candidate ${CMAKE_CURRENT_BINARY_DIR}/pil_recording_seed2)
+set_tests_properties(timing.pil_compare_rejects_another_run PROPERTIES LABELS "timing" TIMEOUT 120
+  FIXTURES_REQUIRED "pil_recording;pil_recording_seed2" PASS_REGULAR_EXPRESSION "pil_compare: FAIL")
 
 add_executable(callgrind_replay callgrind_replay.cpp)
 target_compile_options(callgrind_replay PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
