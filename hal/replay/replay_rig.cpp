@@ -176,7 +176,7 @@ ReplayError ReplayRig::control_step(ReplaySink& sink) {
   control_hal_.cursor().begin(control_in_.payload(), g->bytes, g->t_us, &control_out_);
   const std::uint64_t c0 = control_ticks_ != nullptr ? control_ticks_() : 0u;
   control_->step(g->t_us);
-  if (control_ticks_ != nullptr) control_cost_.add(control_ticks_() - c0);
+  if (control_ticks_ != nullptr && g->t_us >= cost_from_us_) control_cost_.add(control_ticks_() - c0);
   put_control_state(control_out_, *control_);
   finish_step(control_hal_, control_out_, false);
   control_in_.consume();
@@ -202,7 +202,7 @@ ReplayError ReplayRig::vision_step(ReplaySink& sink) {
   vision_hal_.cursor().begin(vision_in_.payload(), g->bytes, g->t_us, &vision_out_);
   const std::uint64_t v0 = vision_ticks_ != nullptr ? vision_ticks_() : 0u;
   vision_->step(g->t_us);
-  if (vision_ticks_ != nullptr) vision_cost_.add(vision_ticks_() - v0);
+  if (vision_ticks_ != nullptr && g->t_us >= cost_from_us_) vision_cost_.add(vision_ticks_() - v0);
   put_vision_state(vision_out_, *vision_);
   const std::uint32_t after = control_done();
   const bool late = before != g->control_before || after != g->control_before;

@@ -130,10 +130,12 @@ class ReplayRig {
   /// otherwise, until both streams end (or `max_control` control steps, 0: all).
   ReplayError run_lockstep(ReplaySink& control_sink, ReplaySink& vision_sink, std::uint32_t max_control = 0);
 
-  /// Monotonic counters read before and after each control / vision step (null: not timed).
-  void set_step_clocks(std::uint64_t (*control_ticks)(), std::uint64_t (*vision_ticks)()) {
+  /// Monotonic counters read before and after each control / vision step (null: not timed);
+  /// only steps recorded at or after `from_us` are counted in control_cost() / vision_cost().
+  void set_step_clocks(std::uint64_t (*control_ticks)(), std::uint64_t (*vision_ticks)(), TimeUs from_us = 0) {
     control_ticks_ = control_ticks;
     vision_ticks_ = vision_ticks;
+    cost_from_us_ = from_us;
   }
   const StepCost& control_cost() const { return control_cost_; }
   const StepCost& vision_cost() const { return vision_cost_; }
@@ -172,6 +174,7 @@ class ReplayRig {
   std::uint32_t late_ = 0;
   std::uint64_t (*control_ticks_)() = nullptr;
   std::uint64_t (*vision_ticks_)() = nullptr;
+  TimeUs cost_from_us_ = 0;
   StepCost control_cost_{};
   StepCost vision_cost_{};
 };

@@ -4,7 +4,7 @@
 //
 //   qemu-system-arm -M mps2-an500 -nographic -monitor none -serial stdio
 //     -semihosting-config enable=on,target=native -icount shift=0,sleep=off
-//     -kernel visforce-pil.elf -append "in=RECORDING_DIR out=OUTPUT_DIR"
+//     -kernel visforce-pil.elf -append "in=RECORDING_DIR out=OUTPUT_DIR [cost_from_ms=T]"
 //
 // The recording comes in and the outputs go out through semihosting files: setup.bin,
 // control.bin and vision.bin in, control_out.bin and vision_out.bin out (the host replay's
@@ -20,7 +20,8 @@
 // control step it should have preceded, is marked late in its outputs (the comparer fails it).
 //
 // Under -icount shift=0 a core clock cycle (25 MHz) is 40 instructions of virtual time, so the
-// step costs printed at the end are Thumb-2 instruction counts (±40 per step).
+// step costs printed at the end are Thumb-2 instruction counts (±40 per step), of the steps
+// recorded at or after cost_from_ms.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -183,7 +184,12 @@ int main() {
   g_vision_in.emplace(*g_vision_src, g_vision_group, sizeof g_vision_group);
   g_rig.emplace(g_setup, *g_control_in, *g_vision_in, g_control_out, sizeof g_control_out, g_vision_out,
                 sizeof g_vision_out);
-  g_rig->set_step_clocks(run_loop::now_ticks, run_loop::now_ticks);
+  char cost_from[24];
+  std::int64_t cost_from_ms = 0;
+  if (argument(g_cmdline, "cost_from_ms=", cost_from, sizeof cost_from)) {
+    for (const char* c = cost_from; *c >= '0' && *c <= '9'; ++c) cost_from_ms = cost_from_ms * 10 + (*c - '0');
+  }
+  g_rig->set_step_clocks(run_loop::now_ticks, run_loop::now_ticks, cost_from_ms * 1000);
   {
     const rp::ReplayError e = g_rig->start(*g_control_sink, *g_vision_sink);
     if (e != rp::ReplayError::ok) fail("constructing the partitions: ", rp::to_string(e));

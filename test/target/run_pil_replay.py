@@ -51,6 +51,8 @@ def main() -> int:
     ap.add_argument("--tolerance", type=float, default=1e-9)
     ap.add_argument("--min-control", type=int, default=1000)
     ap.add_argument("--min-vision", type=int, default=250)
+    ap.add_argument("--cost-from-s", type=float, default=1.5,
+                    help="count the step costs from here on (the contour following; as the host budgets)")
     args = ap.parse_args()
 
     emu = args.host_bin / "visforce-emu"
@@ -88,7 +90,7 @@ def main() -> int:
     t0 = time.monotonic()
     cmd = [args.qemu, "-M", args.machine, "-nographic", "-monitor", "none", "-serial", "null",
            "-semihosting-config", "enable=on,target=native", "-icount", f"shift={ICOUNT_SHIFT},sleep=off",
-           "-kernel", args.elf, "-append", f"in={rec.resolve()} out={board_out.resolve()}"]
+           "-kernel", args.elf, "-append", f"in={rec.resolve()} out={board_out.resolve()} cost_from_ms={round(args.cost_from_s * 1000)}"]
     p = run(cmd, "QEMU", 300)
     qemu_s = time.monotonic() - t0
     console = p.stdout + p.stderr
@@ -112,7 +114,7 @@ def main() -> int:
              "min_instructions": round(lo * insn_per_tick), "max_instructions": round(hi * insn_per_tick)}
         result["steps"][name] = s
         print(f"Thumb-2 instructions per {name} step on the Cortex-M7: mean {s['mean_instructions']}, "
-              f"min {s['min_instructions']}, max {s['max_instructions']} ({n} steps, ±{insn_per_tick:.0f})")
+              f"min {s['min_instructions']}, max {s['max_instructions']} ({n} steps from {args.cost_from_s} s, ±{insn_per_tick:.0f})")
     (args.work / "pil_result.json").write_text(json.dumps(result, indent=2) + "\n")
     print(f"QEMU {qemu_s:.1f} s, whole test {time.monotonic() - t_start:.1f} s")
     print("PIL replay: " + ("PASS" if ok else "FAIL"))
