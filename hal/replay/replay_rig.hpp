@@ -50,6 +50,18 @@ class ReplaySource {
   ~ReplaySource() = default;
 };
 
+/// A recording already in memory (a test, a benchmark, an image with the recording linked in).
+class MemorySource final : public ReplaySource {
+ public:
+  MemorySource(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+  std::size_t read(void* dst, std::size_t n) override;
+
+ private:
+  const std::uint8_t* data_;
+  std::size_t size_;
+  std::size_t pos_ = 0;
+};
+
 /// Where the outputs go.
 class ReplaySink {
  public:

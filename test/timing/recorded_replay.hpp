@@ -31,21 +31,6 @@ struct Recording {
   std::vector<std::uint8_t> setup, control, vision;
 };
 
-class MemorySource final : public rp::ReplaySource {
- public:
-  explicit MemorySource(const std::vector<std::uint8_t>& bytes) : b_(bytes) {}
-  std::size_t read(void* dst, std::size_t n) override {
-    const std::size_t k = std::min(n, b_.size() - pos_);
-    std::memcpy(dst, b_.data() + pos_, k);
-    pos_ += k;
-    return k;
-  }
-
- private:
-  const std::vector<std::uint8_t>& b_;
-  std::size_t pos_ = 0;
-};
-
 class NullSink final : public rp::ReplaySink {
  public:
   bool write(const void*, std::size_t) override { return true; }
@@ -58,7 +43,10 @@ class RecordedReplay {
   enum class Next { control, vision, end };
 
   explicit RecordedReplay(const Recording& r)
-      : setup_src_(r.setup), control_src_(r.control), vision_src_(r.vision), setup_(std::make_unique<rp::ReplaySetup>()) {
+      : setup_src_(r.setup.data(), r.setup.size()),
+        control_src_(r.control.data(), r.control.size()),
+        vision_src_(r.vision.data(), r.vision.size()),
+        setup_(std::make_unique<rp::ReplaySetup>()) {
     if (rp::load_setup(setup_src_, *setup_) != rp::ReplayError::ok) throw std::runtime_error("not a recording (setup.bin)");
     control_buf_.resize(setup_->header.max_control_group + 64);
     vision_buf_.resize(setup_->header.max_vision_group + 64);
@@ -92,7 +80,7 @@ class RecordedReplay {
   }
 
  private:
-  MemorySource setup_src_, control_src_, vision_src_;
+  rp::MemorySource setup_src_, control_src_, vision_src_;
   std::unique_ptr<rp::ReplaySetup> setup_;
   std::vector<std::uint8_t> control_buf_, vision_buf_;
   std::unique_ptr<rp::GroupStream> control_in_, vision_in_;

@@ -44,27 +44,31 @@ void start(std::uint32_t cpu_hz, RateTask* control, RateTask* background) {
 
 void stop() { cm7::reg(cm7::kSysTickCtrl) = 0; }
 
-std::int64_t now_us() {
-  using namespace cm7;
+namespace {
+
+/// The millisecond count and the SysTick value of one instant.
+void read_time(std::uint32_t& ms, std::uint32_t& val) {
   // Callers run below SysTick's priority (PendSV, thread mode), so a tick between the two reads
   // of the millisecond count means the SysTick handler ran: read again.
-  std::uint32_t ms = 0;
-  std::uint32_t val = 0;
   do {
     ms = g_ms.load(std::memory_order_acquire);
-    val = reg(kSysTickVal);
+    val = cm7::reg(cm7::kSysTickVal);
   } while (ms != g_ms.load(std::memory_order_acquire));
+}
+
+}  // namespace
+
+std::int64_t now_us() {
+  std::uint32_t ms = 0;
+  std::uint32_t val = 0;
+  read_time(ms, val);
   return static_cast<std::int64_t>(ms) * 1000 + (g_reload - val) / g_ticks_per_us;
 }
 
 std::uint64_t now_ticks() {
-  using namespace cm7;
   std::uint32_t ms = 0;
   std::uint32_t val = 0;
-  do {
-    ms = g_ms.load(std::memory_order_acquire);
-    val = reg(kSysTickVal);
-  } while (ms != g_ms.load(std::memory_order_acquire));
+  read_time(ms, val);
   return static_cast<std::uint64_t>(ms) * (g_reload + 1u) + (g_reload - val);
 }
 

@@ -188,19 +188,15 @@ TEST(ReplayHal, RecordedCallsLeftOverAtTheEndAreAMismatch) {
   EXPECT_EQ(h.cursor().end(), 0u);
 }
 
+/// A MemorySource that owns its bytes.
 class VectorSource final : public ReplaySource {
  public:
-  explicit VectorSource(std::vector<std::uint8_t> b) : b_(std::move(b)) {}
-  std::size_t read(void* dst, std::size_t n) override {
-    const std::size_t k = std::min(n, b_.size() - pos_);
-    std::memcpy(dst, b_.data() + pos_, k);
-    pos_ += k;
-    return k;
-  }
+  explicit VectorSource(std::vector<std::uint8_t> b) : b_(std::move(b)), src_(b_.data(), b_.size()) {}
+  std::size_t read(void* dst, std::size_t n) override { return src_.read(dst, n); }
 
  private:
   std::vector<std::uint8_t> b_;
-  std::size_t pos_ = 0;
+  MemorySource src_;
 };
 
 std::vector<std::uint8_t> group(std::uint32_t index, std::uint32_t payload_bytes, std::uint32_t magic = kGroupMagic) {
