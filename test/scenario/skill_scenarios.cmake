@@ -33,47 +33,47 @@ if(TARGET visforce-emu)
   # §6.3 program with feedforward at 25 mm/s: max error ≤ 10 N, no contact loss, the logged
   # path on the actual tool path within 1 mm (Fig. 6.10 bottom).
   visforce_skill_scenario(skill_sine_feedforward_25
-    SCENARIO ${_skill_dir}/skill_sine_feedforward.toml
+    SCENARIO ${_emu_scenarios}/sine_feedforward.toml
     EXPECT "outcome==\"completed\"" "force.max_abs_error_N<=10" "force.contact_lost_s==0"
            "truth.contact_lost_s==0" "path.match_max_error_mm<=1" "distance_mm>=549")
   # ... and at 75 mm/s: no contact loss.
   visforce_skill_scenario(skill_sine_feedforward_75
-    SCENARIO ${_skill_dir}/skill_sine_feedforward.toml
+    SCENARIO ${_emu_scenarios}/sine_feedforward.toml
     SET "task.x.velocity=75"
     EXPECT "outcome==\"completed\"" "force.contact_lost_s==0" "truth.contact_lost_s==0")
   # §7.4, Fig. 7.7: force only round the 90° corner: acceptable at 10 mm/s, not at 20 mm/s.
   visforce_skill_scenario(skill_corner_force_only_10
-    SCENARIO ${_skill_dir}/skill_corner_force_only.toml
+    SCENARIO ${_emu_scenarios}/corner_force_only.toml
     SET "task.x.velocity=10"
     EXPECT "outcome==\"completed\"" "force.contact_lost_s==0" "force.max_abs_error_N<=20")
   visforce_skill_scenario(skill_corner_force_only_20
-    SCENARIO ${_skill_dir}/skill_corner_force_only.toml
+    SCENARIO ${_emu_scenarios}/corner_force_only.toml
     SET "task.x.velocity=20"
     EXPECT "force.max_abs_error_N>20")
   # §7.2-§7.4: the corner detected, taken and left at 50 mm/s normal speed, no contact loss,
   # normal force within 15-45 N.
   visforce_skill_scenario(skill_corner_vision_50
-    SCENARIO ${_skill_dir}/skill_corner_vision.toml
+    SCENARIO ${_emu_scenarios}/corner_vision.toml
     EXPECT "outcome==\"completed\"" "force.contact_lost_s==0" "truth.contact_lost_s==0"
            "force.min_N>=15" "force.max_N<=45"
     SPECIAL corner_taken)
   # Beyond the book (§7.4): the look-ahead on the top lines lets the normal speed exceed the
   # centre-lines limit (50 mm/s): at 80 mm/s the corner is still caught and taken.
   visforce_skill_scenario(skill_corner_vision_lookahead_80
-    SCENARIO ${_skill_dir}/skill_corner_vision.toml
+    SCENARIO ${_emu_scenarios}/corner_vision.toml
     SET "task.x.velocity=80"
     EXPECT "outcome==\"completed\"" "force.contact_lost_s==0" "force.min_N>=15" "force.max_N<=45"
     SPECIAL corner_taken)
   # §4.5.1 / §8.2: the global traded task 1.1-1.11, each subtask ending by its until-condition.
   visforce_skill_scenario(skill_traded_eol
-    SCENARIO ${_skill_dir}/skill_traded_eol.toml
+    SCENARIO ${_emu_scenarios}/traded_eol.toml
     EXPECT "outcome==\"completed\"" "force.contact_lost_s==0"
     SPECIAL subtasks_in_order)
   # §8.3: guarded approach with shared force + vision: contact without the force overshooting by
   # more than 20 % of |F_d|, at least three times faster than force only from the same start.
   visforce_skill_scenario(skill_guarded_approach
-    SCENARIO ${_skill_dir}/skill_guarded_approach.toml
-    COMPARE ${_skill_dir}/skill_guarded_force_only.toml
+    SCENARIO ${_emu_scenarios}/guarded_approach.toml
+    COMPARE ${_emu_scenarios}/guarded_approach_force_only.toml
     EXPECT "outcome==\"completed\""
     SPECIAL guarded_faster)
   # Appendix C: the curvature of the logged path on the constant-curvature plate E.2 at 40 mm/s,
@@ -81,7 +81,7 @@ if(TARGET visforce-emu)
   # 5 % on the arcs for m >= 9. (45, 70, 110 mm/s: tools/scripts/skill_curvature.py, see
   # docs/skills.md.)
   visforce_skill_scenario(skill_constant_curved_40
-    SCENARIO ${_skill_dir}/skill_constant_curved.toml
+    SCENARIO ${_emu_scenarios}/constant_curved.toml
     EXPECT "outcome==\"completed\"" "force.contact_lost_s==0"
     SPECIAL curvature_m9)
   # §8.4, TASK 5b: the door edge followed for 250 mm at 10 mm/s with the lateral camera (E.4),
@@ -95,7 +95,7 @@ if(TARGET visforce-emu)
   # the four steps of Fig. 5.5 end in order and the camera ends centred within 1 px; the true
   # plane-orientation error at the end is reported (docs/skills.md).
   visforce_skill_scenario(skill_alignment_rectangle
-    SCENARIO ${_skill_dir}/skill_alignment_rectangle.toml
+    SCENARIO ${_emu_scenarios}/alignment_rectangle.toml
     EXPECT "outcome==\"completed\""
     SPECIAL alignment_steps)
 endif()

@@ -5,7 +5,7 @@ curvature of the constant-curvature plate E.2.
   skill_curvature.py RUN_DIR [RUN_DIR ...] [--m 15,11,9,5] [--plot FILE.png] [--check]
                      [--origin 900,-150 --yaw 135 --r-t 12.5]
 
-RUN_DIR is a `visforce-emu run` output of test/scenario/skill_constant_curved.toml. For every
+RUN_DIR is a `visforce-emu run` output of host_emu/scenarios/constant_curved.toml. For every
 logged entry (path.csv: the corrected offset contour, i.e. the tool-centre path, with its arc
 length), κ is the least-squares slope of the unwrapped tangent angle θ over s of m entries
 centred on it (3.21)/(6.19) — the same fit the firmware runs at the matched entry, which is in

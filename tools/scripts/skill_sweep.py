@@ -3,7 +3,7 @@
 
   skill_sweep.py sine   --emu BIN [--out DIR]   highest speed keeping contact with
                                                 force.max_abs_error_N <= 15, with feedforward
-                                                (test/scenario/skill_sine_feedforward.toml) and
+                                                (host_emu/scenarios/sine_feedforward.toml) and
                                                 feedback only (host_emu/scenarios/sine_feedback.toml)
   skill_sweep.py corner --emu BIN [--out DIR]   force-only corner at several speeds
 
@@ -54,14 +54,14 @@ def main():
     a = ap.parse_args()
     if a.what == 'sine':
         speeds = [10, 15, 20, 25, 30, 40, 50, 60, 70, 75, 80, 90, 100]
-        print('feedforward (skill_sine_feedforward.toml):')
-        ff = sweep(a.emu, os.path.join(ROOT, 'test/scenario/skill_sine_feedforward.toml'), os.path.join(a.out, 'ff'), speeds)
+        print('feedforward (sine_feedforward.toml):')
+        ff = sweep(a.emu, os.path.join(ROOT, 'host_emu/scenarios/sine_feedforward.toml'), os.path.join(a.out, 'ff'), speeds)
         print('feedback only (sine_feedback.toml):')
         fb = sweep(a.emu, os.path.join(ROOT, 'host_emu/scenarios/sine_feedback.toml'), os.path.join(a.out, 'fb'), speeds)
         print(f'highest speed with contact kept and max |F - F_d| <= 15 N: feedforward {ff} mm/s, feedback only {fb} mm/s')
     else:
         speeds = [5, 10, 15, 20, 30, 50]
-        sweep(a.emu, os.path.join(ROOT, 'test/scenario/skill_corner_force_only.toml'), os.path.join(a.out, 'corner'), speeds)
+        sweep(a.emu, os.path.join(ROOT, 'host_emu/scenarios/corner_force_only.toml'), os.path.join(a.out, 'corner'), speeds)
     return 0
 
 
