@@ -42,6 +42,7 @@ AlignmentOutput Alignment::step(const vision::ImageView& image) {
     vision::RectangleConfig rc;
     rc.principal = {config.camera.c_x, config.camera.c_y};
     rc.window = config.edge_window;
+    rc.edge_method = config.isef_edges ? vision::EdgeMethod::isef_lines : vision::EdgeMethod::relative_area;
     const auto f = vision::rectangle_features(image, rc);
     if (f.ok()) return step(f->areas, f->w_p, f->h_p, true, f->delta_alpha, f->delta_beta);
   }

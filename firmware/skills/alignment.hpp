@@ -70,7 +70,10 @@ struct AlignmentConfig {
   double K_xy = 2.0;         ///< 1/s, centring
   double K_rz = 1.0;         ///< 1/s, rotation about z
   double K_tilt = 1.0;       ///< 1/s on the estimated tilt, (5.1), (5.2) (see file comment)
-  int edge_window = 48;      ///< relative-area window on each edge (pixels, even)
+  int edge_window = 48;      ///< window on each edge (pixels, even)
+  /// Edge angles by ISEF lines instead of the book's relative area (vision::EdgeMethod): finer
+  /// tilt resolution.
+  bool isef_edges = false;
   double K_z = 1.0;          ///< 1/s, (5.3)
   double tilt_sign_x = 1.0;  ///< see file comment
   double tilt_sign_y = 1.0;

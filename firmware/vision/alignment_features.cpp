@@ -1,5 +1,11 @@
 #include "vision/alignment_features.hpp"
 
+#include <array>
+#include <cmath>
+#include <span>
+
+#include "core/least_squares.hpp"
+
 namespace visforce::vision {
 
 const char* to_string(AlignmentError e) {
@@ -10,6 +16,14 @@ const char* to_string(AlignmentError e) {
     case AlignmentError::edge_out_of_view: return "edge_out_of_view";
     case AlignmentError::edge_not_measured: return "edge_not_measured";
     case AlignmentError::invalid_argument: return "invalid_argument";
+  }
+  return "unknown";
+}
+
+const char* to_string(EdgeMethod m) {
+  switch (m) {
+    case EdgeMethod::relative_area: return "relative_area";
+    case EdgeMethod::isef_lines: return "isef_lines";
   }
   return "unknown";
 }
@@ -82,11 +96,50 @@ bool edge_window(const ImageView& img, int u, int v, int win, double c_x, double
   return true;
 }
 
+// The edge in one window by ISEF on every other line across it and an OLS line through the
+// sub-pixel points: (3.18), (3.19). `vertical`: the edge runs along the window's rows' normal
+// (left/right edges, rows scanned); else columns are scanned. `rising`: the grey level rises
+// along the scan direction (u or v increasing). Same conventions as RelativeAreaContour: a
+// vertical edge is x_p = tan(-θ)·y_p + offset, a horizontal one y_p = tan(θ)·x_p + offset, in
+// the window's image-plane coordinates (origin at its centre, x right, y up).
+bool isef_edge(const ImageView& w, bool vertical, bool rising, const IsefConfig& isef, double& offset, double& theta) {
+  const int n = w.width();  // square window
+  std::array<float, kMaxEdgeWindow> line{};
+  std::array<double, kMaxEdgeWindow / 2> along{}, across{};
+  IsefConfig cfg = isef;
+  cfg.polarity = rising ? EdgePolarity::dark_to_bright : EdgePolarity::bright_to_dark;
+  const double c = 0.5 * (n - 1);
+  int found = 0, lines = 0;
+  for (int k = 1; k < n; k += 2, ++lines) {
+    for (int j = 0; j < n; ++j) line[static_cast<std::size_t>(j)] = vertical ? w.at(j, k) : w.at(k, j);
+    const EdgeResult e = locate_edge(std::span<const float>(line.data(), static_cast<std::size_t>(n)), cfg);
+    if (!e.ok()) continue;
+    const auto i = static_cast<std::size_t>(found++);
+    if (vertical) {  // x_p as a function of y_p
+      across[i] = e.edge.position - c;
+      along[i] = c - k;
+    } else {  // y_p as a function of x_p
+      across[i] = c - e.edge.position;
+      along[i] = k - c;
+    }
+  }
+  if (2 * found < lines) return false;
+  const auto fit = fit_line_ols(std::span<const double>(across.data(), static_cast<std::size_t>(found)),
+                                std::span<const double>(along.data(), static_cast<std::size_t>(found)));
+  if (!fit.ok()) return false;
+  offset = fit->b;
+  theta = vertical ? contour_angle(*fit) : std::atan(fit->a);
+  return true;
+}
+
 }  // namespace
 
 Result<RectangleFeatures, AlignmentError> rectangle_features(const ImageView& image, const RectangleConfig& config) {
   if (image.empty()) return AlignmentError::empty_image;
   if (config.window < 4 || config.window % 2 != 0) return AlignmentError::invalid_argument;
+  if (config.edge_method == EdgeMethod::isef_lines && config.window > kMaxEdgeWindow) {
+    return AlignmentError::invalid_argument;
+  }
   const auto areas = signed_areas(image, config.threshold);
   if (!areas) return areas.error() == RelativeAreaError::odd_size ? AlignmentError::invalid_argument
                                                                   : AlignmentError::empty_image;
@@ -116,29 +169,45 @@ Result<RectangleFeatures, AlignmentError> rectangle_features(const ImageView& im
       !edge_window(image, uc, top, win, c_x, c_y, wt) || !edge_window(image, uc, bottom + 1, win, c_x, c_y, wb)) {
     return AlignmentError::edge_out_of_view;
   }
-  RelativeAreaConfig rc;
-  rc.threshold = config.threshold;
-  rc.side = ObjectSide::right;  // left edge: the rectangle lies to its right
-  const auto l = relative_area_contour(wl.view, rc);
-  rc.side = ObjectSide::left;
-  const auto r = relative_area_contour(wr.view, rc);
-  rc.side = ObjectSide::below;  // top edge
-  const auto t = relative_area_contour(wt.view, rc);
-  rc.side = ObjectSide::above;  // bottom edge
-  const auto b = relative_area_contour(wb.view, rc);
-  if (!l || !r || !t || !b) return AlignmentError::edge_not_measured;
   RectangleFeatures f;
   f.areas = *areas;
-  f.alpha1 = l->theta;
-  f.alpha2 = r->theta;
-  f.beta1 = b->theta;
-  f.beta2 = t->theta;
+  double off_l = 0.0, off_r = 0.0, off_t = 0.0, off_b = 0.0;
+  if (config.edge_method == EdgeMethod::isef_lines) {
+    // Left edge: bright to dark along u; right: dark to bright; top: bright to dark along v
+    // (downwards); bottom: dark to bright.
+    if (!isef_edge(wl.view, true, false, config.isef, off_l, f.alpha1) ||
+        !isef_edge(wr.view, true, true, config.isef, off_r, f.alpha2) ||
+        !isef_edge(wb.view, false, true, config.isef, off_b, f.beta1) ||
+        !isef_edge(wt.view, false, false, config.isef, off_t, f.beta2)) {
+      return AlignmentError::edge_not_measured;
+    }
+  } else {
+    RelativeAreaConfig rc;
+    rc.threshold = config.threshold;
+    rc.side = ObjectSide::right;  // left edge: the rectangle lies to its right
+    const auto l = relative_area_contour(wl.view, rc);
+    rc.side = ObjectSide::left;
+    const auto r = relative_area_contour(wr.view, rc);
+    rc.side = ObjectSide::below;  // top edge
+    const auto t = relative_area_contour(wt.view, rc);
+    rc.side = ObjectSide::above;  // bottom edge
+    const auto b = relative_area_contour(wb.view, rc);
+    if (!l || !r || !t || !b) return AlignmentError::edge_not_measured;
+    f.alpha1 = l->theta;
+    f.alpha2 = r->theta;
+    f.beta1 = b->theta;
+    f.beta2 = t->theta;
+    off_l = l->offset;
+    off_r = r->offset;
+    off_t = t->offset;
+    off_b = b->offset;
+  }
   f.delta_alpha = f.alpha1 - f.alpha2;  // (5.1)
   f.delta_beta = f.beta1 - f.beta2;     // (5.2)
-  f.x_left = wl.centre_x_p + l->offset;
-  f.x_right = wr.centre_x_p + r->offset;
-  f.y_top = wt.centre_y_p + t->offset;
-  f.y_bottom = wb.centre_y_p + b->offset;
+  f.x_left = wl.centre_x_p + off_l;
+  f.x_right = wr.centre_x_p + off_r;
+  f.y_top = wt.centre_y_p + off_t;
+  f.y_bottom = wb.centre_y_p + off_b;
   f.w_p = f.x_right - f.x_left;
   f.h_p = f.y_top - f.y_bottom;
   return f;

@@ -10,6 +10,7 @@
 #include "core/status.hpp"
 #include "vision/camera_model.hpp"
 #include "vision/image.hpp"
+#include "vision/isef.hpp"
 #include "vision/relative_area.hpp"
 
 namespace visforce::vision {
@@ -46,10 +47,27 @@ struct ObjectExtent {
 
 Result<ObjectExtent, AlignmentError> object_extent(const ImageView& image, std::uint8_t threshold = kDefaultThreshold);
 
+/// How the edge angles and offsets in the four windows are measured.
+enum class EdgeMethod : std::uint8_t {
+  /// The book's: relative area of the thresholded window (3.15)/(3.16). Its angle is quantised
+  /// (min_measurable_angle), which limits the tilt resolution of (5.1)/(5.2).
+  relative_area,
+  /// Beyond the book: an ISEF edge (3.18) on every other line across the edge, sub-pixel, and an
+  /// OLS line through them (3.19); resolves edge angles about ten times finer.
+  isef_lines,
+};
+
+const char* to_string(EdgeMethod m);
+
+/// Longest edge window the ISEF method accepts (pixels).
+inline constexpr int kMaxEdgeWindow = 128;
+
 struct RectangleConfig {
   std::uint8_t threshold = kDefaultThreshold;
-  int window = 32;  ///< side of the square edge windows (even)
+  int window = 32;  ///< side of the square edge windows (even; ≤ kMaxEdgeWindow for isef_lines)
   PrincipalPoint principal{-1.0, -1.0};  ///< negative: the image centre
+  EdgeMethod edge_method = EdgeMethod::relative_area;
+  IsefConfig isef{};  ///< for isef_lines (the polarity is set per edge)
 };
 
 /// Features of a dark rectangle lying roughly centred and horizontal in the image.

@@ -61,6 +61,7 @@ const std::vector<Field>& fields() {
       nested("alignment.K_rz", &P::alignment, &skills::AlignmentConfig::K_rz),
       nested("alignment.K_tilt", &P::alignment, &skills::AlignmentConfig::K_tilt),
       nested("alignment.edge_window", &P::alignment, &skills::AlignmentConfig::edge_window),
+      {"alignment.isef_edges", [](P& p, double v) { p.alignment.isef_edges = v != 0.0; }},
       nested("alignment.K_z", &P::alignment, &skills::AlignmentConfig::K_z),
       nested("alignment.tilt_sign_x", &P::alignment, &skills::AlignmentConfig::tilt_sign_x),
       nested("alignment.tilt_sign_y", &P::alignment, &skills::AlignmentConfig::tilt_sign_y),

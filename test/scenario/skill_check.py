@@ -170,8 +170,8 @@ def door_normal(out, summary, door=(700.0, 0.0, 450.0), radius=1000.0):
 def alignment_steps(out, summary, marker=(900.0, 0.0, 300.0), f_px_per_mm=6.146 / 0.011):
     """alignment_rectangle: the skill reports steps 1, 2, 3, 4 and done (events 4 and 5) in order;
     at the done event the optical axis meets the marker's centre within 1 px (truth from
-    world.csv). The true plane-orientation error there is reported (issue 8 asks < 0.5°; see
-    docs/skills.md for what the emulator shows)."""
+    world.csv) and the true plane-orientation error (the optical axis against the marker's
+    normal) is below 0.5°."""
     c = rows(os.path.join(out, 'control.csv'))
     steps = []
     t_done = None
@@ -199,7 +199,7 @@ def alignment_steps(out, summary, marker=(900.0, 0.0, 300.0), f_px_per_mm=6.146 
     depth = cz - marker[2]
     tilt = math.degrees(math.atan2(math.hypot(ax - cx, ay - cy), depth))
     centre_px = math.hypot(ax - marker[0], ay - marker[1]) * f_px_per_mm / depth
-    ok = steps[:4] == [1, 2, 3, 4] and centre_px < 1.0
+    ok = steps[:4] == [1, 2, 3, 4] and centre_px < 1.0 and tilt < 0.5
     return ok, (f'steps {steps}, done at {t_done:.2f} s: centre error {centre_px:.2f} px, '
                 f'plane orientation error {tilt:.2f} deg, camera {depth:.1f} mm above the marker')
 

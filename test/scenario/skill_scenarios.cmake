@@ -92,8 +92,8 @@ if(TARGET visforce-emu)
     EXPECT "outcome==\"completed\"" "distance_mm>=249" "force.contact_lost_s==0" "truth.contact_lost_s==0"
     SPECIAL door_normal)
   # §5.1.3, §5.2, §5.3.5: rectangle alignment from 21.6 mm off-centre, 10° about z, 10° tilt:
-  # the four steps of Fig. 5.5 end in order and the camera ends centred within 1 px; the true
-  # plane-orientation error at the end is reported (docs/skills.md).
+  # the four steps of Fig. 5.5 end in order, the camera ends centred within 1 px and its optical
+  # axis within 0.5° of the marker's normal (truth from world.csv).
   visforce_skill_scenario(skill_alignment_rectangle
     SCENARIO ${_emu_scenarios}/alignment_rectangle.toml
     EXPECT "outcome==\"completed\""

@@ -2,7 +2,9 @@
 // circle/ellipse extents, and the centroid of the calibration circle (§3.9.6).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "no_allocation.hpp"
@@ -117,6 +119,82 @@ TEST(RectangleFeatures, RotatedAndDisplacedRectangleSigns) {
   RectangleFeatures out;
   EXPECT_NO_ALLOCATION(out = *rectangle_features(img.view()));
   EXPECT_NEAR(out.alpha1, a, 0.3 * kDeg);
+}
+
+
+// The trapezoid of the test above, with the left and right edges leaning by ±lean.
+test::TestImage trapezoid(double lean, const test::RenderOptions& o = {}) {
+  const double half_h = 30.0, top = 60.0 + half_h * std::tan(lean), bot = 60.0 - half_h * std::tan(lean);
+  std::vector<std::pair<double, double>> uv;
+  for (auto [x, y] : {std::pair{-bot, -half_h}, {bot, -half_h}, {top, half_h}, {-top, half_h}}) {
+    uv.push_back({127.5 + x, 127.5 - y});
+  }
+  return test::render(256, 256, test::convex_polygon(uv), o);
+}
+
+TEST(RectangleFeatures, IsefEdgesKeepTheSignConventions) {
+  // The ISEF method reports the same angles and edges as relative area on the shapes above.
+  RectangleConfig isef;
+  isef.edge_method = EdgeMethod::isef_lines;
+  isef.window = 48;
+  RectangleConfig ra;
+  ra.window = 48;
+  const double lean = 6.0 * kDeg;
+  for (const auto& img : {trapezoid(lean), trapezoid(-lean)}) {
+    const auto a = rectangle_features(img.view(), ra);
+    const auto b = rectangle_features(img.view(), isef);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_NEAR(b->alpha1, a->alpha1, 0.3 * kDeg);
+    EXPECT_NEAR(b->alpha2, a->alpha2, 0.3 * kDeg);
+    EXPECT_NEAR(b->beta1, a->beta1, 0.3 * kDeg);
+    EXPECT_NEAR(b->beta2, a->beta2, 0.3 * kDeg);
+    EXPECT_NEAR(b->x_left, a->x_left, 0.1);
+    EXPECT_NEAR(b->x_right, a->x_right, 0.1);
+    EXPECT_NEAR(b->y_top, a->y_top, 0.1);
+    EXPECT_NEAR(b->y_bottom, a->y_bottom, 0.1);
+  }
+  const auto img = quad({{{-60.0, -30.0}, {60.0, -30.0}, {60.0, 30.0}, {-60.0, 30.0}}});
+  const auto f = rectangle_features(img.view(), isef);
+  ASSERT_TRUE(f.ok());
+  EXPECT_NEAR(f->x_left, -60.0, 0.05);
+  EXPECT_NEAR(f->x_right, 60.0, 0.05);
+  EXPECT_NEAR(f->y_top, 30.0, 0.05);
+  EXPECT_NEAR(f->y_bottom, -30.0, 0.05);
+  RectangleFeatures out;
+  EXPECT_NO_ALLOCATION(out = *rectangle_features(img.view(), isef));
+  isef.window = kMaxEdgeWindow + 2;
+  EXPECT_EQ(rectangle_features(img.view(), isef).error(), AlignmentError::invalid_argument);
+}
+
+TEST(RectangleFeatures, IsefEdgesResolveTheSmallLeansOfANearlyAlignedCamera) {
+  // Near alignment the sides lean by tenths of a degree; the tilt loop of (5.1)/(5.2) needs
+  // Δα there. With grey-level noise (σ = 2) and a slight blur the ISEF lines resolve Δα = 2·lean
+  // to within 0.15° (the expected noise: 0.037 px per point over 24 lines 48 px long gives
+  // σ(Δα) ≈ 0.045°), where the quantised relative-area angle of a 48-pixel window is off by more
+  // than a degree.
+  RectangleConfig isef;
+  isef.edge_method = EdgeMethod::isef_lines;
+  isef.window = 48;
+  RectangleConfig ra;
+  ra.window = 48;
+  double worst_isef = 0.0, worst_ra = 0.0;
+  unsigned seed = 1;
+  for (double lean_deg : {0.0, 0.1, 0.2, 0.3, 0.5, 0.8}) {
+    test::RenderOptions o;
+    o.noise_sigma = 2.0;
+    o.blur_sigma = 0.7;
+    o.seed = seed++;
+    const auto img = trapezoid(lean_deg * kDeg, o);
+    const auto b = rectangle_features(img.view(), isef);
+    const auto a = rectangle_features(img.view(), ra);
+    ASSERT_TRUE(b.ok() && a.ok());
+    worst_isef = std::max(worst_isef, std::abs(b->delta_alpha - 2.0 * lean_deg * kDeg));
+    worst_ra = std::max(worst_ra, std::abs(a->delta_alpha - 2.0 * lean_deg * kDeg));
+    EXPECT_NEAR(b->delta_beta, 0.0, 0.15 * kDeg);
+  }
+  EXPECT_LT(worst_isef, 0.15 * kDeg);
+  EXPECT_GT(worst_ra, 5.0 * worst_isef);
+  std::printf("worst |Δα error|: ISEF lines %.4f°, relative area %.4f°\n", worst_isef / kDeg, worst_ra / kDeg);
 }
 
 }  // namespace
