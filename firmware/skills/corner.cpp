@@ -49,6 +49,16 @@ CornerVisionResult CornerVision::step(const vision::ImageView& image, const Cont
   path::PlanarPose coc{};
   out.contour = vision_.measure(image, in, coc);
   const double threshold = corner.detector.min_angle_change;
+  // A tangent that turned by more than a corner since the last image is not the contour ahead:
+  // near the vertex the tracking window can lock onto the edge after the corner. It is a corner
+  // cue, handled as a failed scan (below), and never published as the contour.
+  if (out.contour.contour_valid && !pending_ && have_line_ && !ee_turning_fast) {
+    const auto seen = image_line_to_plane({out.contour.x_p, 0.0, out.contour.theta_cam}, in, contour);
+    if (seen.ok() && std::abs(vision::wrap_angle(seen->theta - last_contour_.theta)) > threshold) {
+      out.contour.contour_valid = false;
+      out.contour_jumped = true;
+    }
+  }
   if (out.contour.contour_valid) {
     const auto cc = image_line_to_plane({out.contour.x_p, 0.0, out.contour.theta_cam}, in, contour);
     const bool after_corner =

@@ -64,6 +64,7 @@ struct CornerVisionResult {
   vision::CornerStatus corner_status = vision::CornerStatus::straight;
   CornerEvent event{};
   bool look_ahead_edge = true;  ///< the top lines see an edge (or the look-ahead is off)
+  bool contour_jumped = false;  ///< the scan's tangent turned by more than a corner: not used
 };
 
 /// The chapter-6 pipeline plus corner detection and refinement. One corner at a time.

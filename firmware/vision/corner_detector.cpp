@@ -6,6 +6,10 @@
 
 namespace visforce::vision {
 
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
 const char* to_string(CornerStatus s) {
   switch (s) {
     case CornerStatus::straight: return "straight";
@@ -32,8 +36,15 @@ CornerDetection detect_corner(const ImageView& image, const PlanarLine& previous
   CornerDetection det;
   det.normal = scan_contour(image, config.scan);
   if (det.normal.ok()) {
-    det.status = CornerStatus::straight;
-    return det;
+    // Clean, but turned by more than a corner from the previous contour (the lines, θ modulo
+    // π): near the vertex the scan can lock onto the edge after the corner. Re-scan then.
+    double turn = wrap_angle(det.normal.tangent.theta - previous.theta);
+    if (turn > 0.5 * kPi) turn -= kPi;
+    if (turn < -0.5 * kPi) turn += kPi;
+    if (std::fabs(turn) <= config.min_angle_change) {
+      det.status = CornerStatus::straight;
+      return det;
+    }
   }
   // Suspected corner: the found point furthest along the previous contour direction, or the
   // image centre projected onto the previous line when nothing was found.
@@ -58,28 +69,34 @@ CornerDetection detect_corner(const ImageView& image, const PlanarLine& previous
   }
   const double c_x = config.scan.principal.c_x >= 0.0 ? config.scan.principal.c_x : 0.5 * (image.width() - 1);
   const double c_y = config.scan.principal.c_y >= 0.0 ? config.scan.principal.c_y : 0.5 * (image.height() - 1);
-  // New window: moved from the suspected corner towards the object side (against the normal).
-  const Vec2 centre = c0 - config.rescan_shift * Vec2(nx, ny);
 
+  // Re-scan windows: moved from the suspected corner towards the object side (against the
+  // normal). When the normal scan found nothing the camera may already be past the vertex by up
+  // to one image's travel, so windows further back along the previous contour are tried too.
   double best_score = -1.0;
-  for (const double sign : {1.0, -1.0}) {
-    ScanConfig sc = config.scan;
-    sc.frame.angle = previous.theta + sign * config.rescan_rotation;
-    sc.frame.u_c = centre.x() + c_x;
-    sc.frame.v_c = c_y - centre.y();
-    sc.half_length = static_cast<int>(config.rescan_shift);
-    sc.isef.polarity = EdgePolarity::either;
-    sc.orient_by_polarity = true;
-    sc.lock_polarity = true;
-    if (sc.frame.u_c < 0.0 || sc.frame.v_c < 0.0) continue;
-    const ContourScan s = scan_contour(image, sc);
-    if (!s.ok()) continue;
-    // Prefer the re-scan whose lines cross the contour most squarely.
-    const double score = s.n_found + std::cos(s.tangent.theta - sc.frame.angle) * std::cos(s.tangent.theta - sc.frame.angle);
-    if (score > best_score) {
-      best_score = score;
-      det.rescan = s;
-      det.rescan_angle = sc.frame.angle;
+  const int candidates = any ? 1 : 3;
+  for (int back = 0; back < candidates && best_score < 0.0; ++back) {
+    const Vec2 corner_guess = c0 - (0.5 * config.rescan_shift * back) * Vec2(tx, ty);
+    const Vec2 centre = corner_guess - config.rescan_shift * Vec2(nx, ny);
+    for (const double sign : {1.0, -1.0}) {
+      ScanConfig sc = config.scan;
+      sc.frame.angle = previous.theta + sign * config.rescan_rotation;
+      sc.frame.u_c = centre.x() + c_x;
+      sc.frame.v_c = c_y - centre.y();
+      sc.half_length = static_cast<int>(config.rescan_shift);
+      sc.isef.polarity = EdgePolarity::either;
+      sc.orient_by_polarity = true;
+      sc.lock_polarity = true;
+      if (sc.frame.u_c < 0.0 || sc.frame.v_c < 0.0) continue;
+      const ContourScan s = scan_contour(image, sc);
+      if (!s.ok()) continue;
+      // Prefer the re-scan whose lines cross the contour most squarely.
+      const double score = s.n_found + std::cos(s.tangent.theta - sc.frame.angle) * std::cos(s.tangent.theta - sc.frame.angle);
+      if (score > best_score) {
+        best_score = score;
+        det.rescan = s;
+        det.rescan_angle = sc.frame.angle;
+      }
     }
   }
   if (best_score < 0.0) {

@@ -140,7 +140,14 @@ DriveStatus Kuka361Drives::step(TimeUs now, const JointVec& qd_rad_s) {
     case DriveState::tripped: break;
   }
 
+  // Powered but not yet (or no longer) following commands: hold the zero-velocity reference.
+  // For these drives 0 V is not zero velocity (the offsets V_off of scaling.hpp), so writing
+  // 0 V while the brakes are open would let the arm drift.
   AnalogVolts volts{};
+  if (state_ == DriveState::enabling || state_ == DriveState::releasing || state_ == DriveState::stopping ||
+      state_ == DriveState::braking) {
+    volts = drive_command(JointVec::Zero(), config_.velocity_limit_rad_s, config_.signs).volts;
+  }
   if (state_ == DriveState::enabled) {
     JointVec qd = qd_rad_s;
     if (config_.check_joint_limits && have_joints_) {

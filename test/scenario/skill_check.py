@@ -16,6 +16,7 @@ import math
 import os
 import re
 import subprocess
+import tomllib
 import sys
 
 
@@ -117,23 +118,36 @@ def guarded_faster(out, summary, compare=None):
                 f'peak {peak:.1f} N: overshoot {100 * overshoot:.1f} % of |F_d|')
 
 
+# The scenario under test (TOML), so that the checks take the workpiece's geometry from it.
+SCENARIO = {}
+
+
+def workpiece(key, default):
+    return SCENARIO.get('plant', {}).get('workpiece', {}).get(key, default)
+
+
 def curvature_m9(out, summary):
     """constant_curved: the curvature of the logged path fitted over m = 15, 11, 9, 5 entries
     (tools/scripts/skill_curvature.py, plotted to curvature.png in the run's folder); on every
     constant-curvature arc within 5 % of the truth for m >= 9."""
     here = os.path.dirname(os.path.abspath(__file__))
     script = os.path.join(here, '..', '..', 'tools', 'scripts', 'skill_curvature.py')
-    p = subprocess.run(['/usr/bin/python3', script, out, '--check', '--plot', os.path.join(out, 'curvature.png')],
+    x, y, _ = workpiece('position_mm', [900.0, -150.0, 0.0])
+    r_t = SCENARIO.get('plant', {}).get('tool', {}).get('radius_mm', 12.5)
+    p = subprocess.run(['/usr/bin/python3', script, out, '--check', '--plot', os.path.join(out, 'curvature.png'),
+                        '--origin', f'{x},{y}', '--yaw', str(workpiece('yaw_deg', 135.0)), '--r-t', str(r_t)],
                        capture_output=True, text=True)
     print(p.stdout.strip())
     return p.returncode == 0, 'see the table above (mean error on each arc, m >= 9 must be <= 5 %)'
 
 
-def door_normal(out, summary, door=(700.0, 0.0, 450.0), radius=1000.0):
+def door_normal(out, summary):
     """door_polishing: in the main subtask the tool's z axis stays within 2° of the door's
     surface normal (cylinder of `radius` about the door frame's x axis at z = -radius, door frame
     at `door`, yaw 0: host_emu/scenarios/door_polishing.toml); reports the normal force's mean,
     standard deviation, peak to peak and dominant oscillation frequency."""
+    door = workpiece('position_mm', [700.0, 0.0, 450.0])
+    radius = workpiece('door_radius_mm', 1000.0)
     c = [r for r in rows(os.path.join(out, 'control.csv')) if r['phase'] == 'running']
     main = max(int(r['subtask']) for r in c)
     worst = 0.0
@@ -167,11 +181,12 @@ def door_normal(out, summary, door=(700.0, 0.0, 450.0), radius=1000.0):
                 f'std {std:.2f} N, peak to peak {max(fz) - min(fz):.2f} N, dominant frequency {freq} Hz')
 
 
-def alignment_steps(out, summary, marker=(900.0, 0.0, 300.0), f_px_per_mm=6.146 / 0.011):
+def alignment_steps(out, summary, f_px_per_mm=6.146 / 0.011):
     """alignment_rectangle: the skill reports steps 1, 2, 3, 4 and done (events 4 and 5) in order;
     at the done event the optical axis meets the marker's centre within 1 px (truth from
     world.csv) and the true plane-orientation error (the optical axis against the marker's
     normal) is below 0.5°."""
+    marker = workpiece('position_mm', [900.0, 0.0, 300.0])
     c = rows(os.path.join(out, 'control.csv'))
     steps = []
     t_done = None
@@ -217,6 +232,8 @@ def main():
     ap.add_argument('--special', action='append', default=[])
     ap.add_argument('--compare', help='a second scenario run from the same start (guarded_faster)')
     a = ap.parse_args()
+    with open(a.scenario, 'rb') as f:
+        SCENARIO.update(tomllib.load(f))
     compare_out = None
     if a.compare:
         compare_out = a.out + '-compare'

@@ -164,7 +164,14 @@ struct Robot {
   }
 };
 
-TEST(Kuka361Drives, EnableSequenceHoldsZeroUntilTheBrakesAreOpen) {
+// The zero-velocity reference of every axis: its drive offset, not 0 V (facts: kuka361.md).
+void expect_zero_velocity_reference(const AnalogVolts& volts) {
+  for (std::size_t k = 0; k < kAxes; ++k) {
+    EXPECT_NEAR(volts[k], volts_from_velocity(k, 0.0), 1e-15) << "axis " << k;
+  }
+}
+
+TEST(Kuka361Drives, EnableSequenceHoldsZeroVelocityUntilTheBrakesAreOpen) {
   Robot r;
   r.watchdog.kick(0);
   ASSERT_TRUE(r.drives.request_enable(0));
@@ -172,9 +179,7 @@ TEST(Kuka361Drives, EnableSequenceHoldsZeroUntilTheBrakesAreOpen) {
   for (int i = 0; i < 35; ++i) {
     const DriveStatus s = r.cycle();
     states.push_back(s.state);
-    if (s.state != DriveState::enabled) {
-      for (double v : s.volts) EXPECT_EQ(v, 0.0);
-    }
+    if (s.state != DriveState::enabled) expect_zero_velocity_reference(s.volts);
     if (s.state == DriveState::enabling) {
       EXPECT_EQ(s.outputs.drive_enable_mask, kAllAxes);
       EXPECT_EQ(s.outputs.brake_release_mask, 0);  // drive holds before the brake opens
@@ -198,7 +203,11 @@ TEST(Kuka361Drives, ControlledStopBrakesBeforeDisabling) {
   for (int i = 0; i < 60; ++i) {
     const DriveStatus s = r.cycle();
     states.push_back(s.state);
-    for (double v : s.volts) EXPECT_EQ(v, 0.0);
+    if (s.state == DriveState::disabled) {
+      for (double v : s.volts) EXPECT_EQ(v, 0.0);  // unpowered: the safe 0 V
+    } else {
+      expect_zero_velocity_reference(s.volts);  // powered: no drift while stopping and braking
+    }
     if (s.state == DriveState::braking) {
       EXPECT_EQ(s.outputs.drive_enable_mask, kAllAxes);
       EXPECT_EQ(s.outputs.brake_release_mask, 0);

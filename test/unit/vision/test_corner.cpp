@@ -47,13 +47,13 @@ struct Approach {
 };
 
 // Contour: x = 0 for y < 0 (object on the left), then a left turn by `turn` rad at (0, 0).
-Approach approach_corner(double turn, double noise, double r_t) {
+Approach approach_corner(double turn, double noise, double r_t, double start = -14.0, double step = 0.5) {
   const double heading2 = kPi / 2 + turn;
   const double cam_x = -0.3;
   Approach out;
   PlanarLine previous_abs{0.0, -20.0, 0.0};
   bool have_previous = false;
-  for (double cam_y = -14.0; cam_y < 4.0; cam_y += 0.5) {
+  for (double cam_y = start; cam_y < 4.0; cam_y += step) {
     ++out.images;
     auto sdf = [=](double u, double v) {
       const double x = cam_x + (u - 31.5) / kPxPerMm, y = cam_y + (63.5 - v) / kPxPerMm;
@@ -113,6 +113,38 @@ TEST_P(CornerAngles, DetectedAndLocatedWithinHalfAMillimetre) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Section7_4, CornerAngles, ::testing::Values(90.0, 60.0, 120.0));
+
+TEST(CornerDetector, AnyImagePhaseAtFiftyMillimetresPerSecond) {
+  // 50 mm/s at 25 Hz: 2 mm between images. Whatever the phase of the images against the
+  // corner, it is found and located; when the first image past the vertex has no edge on its
+  // centre line, re-scan windows further back along the previous contour find it.
+  const double turn = kPi / 2;
+  for (double phase = 0.0; phase < 2.0; phase += 0.125) {
+    const Approach a = approach_corner(turn, 0.0, 5.0, -14.0 + phase, 2.0);
+    EXPECT_TRUE(a.detected) << "phase " << phase;
+    EXPECT_LT(a.corner_mm.norm(), 0.5) << "phase " << phase;
+    EXPECT_NEAR(a.delta_theta, turn, 3.0 * kDeg) << "phase " << phase;
+  }
+}
+
+TEST(CornerDetector, ACleanScanThatTurnedByMoreThanACornerIsNotStraight) {
+  // Near the vertex the normal scan can lock onto the edge after the corner: a clean line, but
+  // turned by 70° from the previous contour. That is never reported as a straight contour.
+  const double t = 70.0 * kDeg;
+  auto sdf = [=](double u, double v) {
+    const double x = u - 31.5, y = 63.5 - v;
+    return x * std::cos(t) + y * std::sin(t);  // the line through the centre at θ = 70°
+  };
+  const auto img = test::render(64, 128, sdf);
+  ScanConfig sc;
+  const ContourScan normal = scan_contour(img.view(), sc);
+  ASSERT_TRUE(normal.ok());
+  EXPECT_NEAR(std::abs(normal.tangent.theta), t, 3.0 * kDeg);
+  const CornerDetection det = detect_corner(img.view(), PlanarLine{0.0, 0.0, 0.0});
+  EXPECT_NE(det.status, CornerStatus::straight);
+  // The same line seen as the previous contour is straight.
+  EXPECT_EQ(detect_corner(img.view(), PlanarLine{0.0, 0.0, normal.tangent.theta}).status, CornerStatus::straight);
+}
 
 TEST(CornerDetector, StraightContourIsNotACorner) {
   auto sdf = [](double u, double) { return u - 30.2; };
