@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The visforce test command (README): installs what is missing, then configures, builds and
-# tests every preset — host, host-asan, host-tsan (unit, scenario and timing tests) and
-# cortex-m7 (cross build with the size and no-heap checks, QEMU boot).
+# tests every preset — host and host-asan (unit, scenario and timing tests), host-tsan (the
+# tests that run threads) and cortex-m7 (cross build with the size and no-heap checks, QEMU).
 #
 #   tools/test.sh                 all presets
 #   tools/test.sh host cortex-m7  only these presets

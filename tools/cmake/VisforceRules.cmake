@@ -107,7 +107,15 @@ function(visforce_unit_test name)
   if(NOT M_TIMEOUT)
     set(M_TIMEOUT 300)
   endif()
+  # The executables that exercise threads (VISFORCE_THREAD_TESTS, test/CMakeLists.txt) also
+  # carry the label `threads`: the host-tsan preset builds and runs only those.
+  if(name IN_LIST VISFORCE_THREAD_TESTS)
+    list(APPEND M_LABELS threads)
+  endif()
   add_executable(${name} ${M_SOURCES})
+  if(name IN_LIST VISFORCE_THREAD_TESTS AND TARGET visforce_thread_tests)
+    add_dependencies(visforce_thread_tests ${name})
+  endif()
   target_compile_options(${name} PRIVATE ${VISFORCE_HOST_CXX_FLAGS})
   target_link_libraries(${name} PRIVATE ${M_DEPENDS} visforce_test_support GTest::gtest_main GTest::gmock)
   gtest_discover_tests(${name}

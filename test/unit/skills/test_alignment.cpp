@@ -57,8 +57,13 @@ AlignRun align(AlignmentObject object, double dx, double dy, double yaw, double 
   Pose T_abs_cam = make_pose(R, target + R * Vec3(0.0, 0.0, 330.0));
   const double dt = 0.08;
   AlignRun r;
+  // The rectangle's relative-area angles are sensitive to the anti-aliasing (their quantisation
+  // is about a degree, docs/skills.md): full 16×16 supersampling there; 8×8 for circle and
+  // ellipse, whose extents are whole pixels anyway (4× less rendering).
+  vision::test::RenderOptions look;
+  look.supersample = object == AlignmentObject::rectangle ? 16 : 8;
   for (int k = 0; k < max_images; ++k) {
-    const auto img = test::render_scene(T_abs_cam, al.config.camera, 256, 256, sdf);
+    const auto img = test::render_scene(T_abs_cam, al.config.camera, 256, 256, sdf, 0.0, look);
     AlignmentOutput out;
     EXPECT_NO_ALLOCATION({ out = al.step(img.view()); });
     ++r.step_reached[static_cast<int>(out.step)];
