@@ -47,11 +47,11 @@ def main() -> int:
     ap.add_argument("--scenario", required=True)
     ap.add_argument("--compare", required=True, help="tools/scripts/pil_compare.py")
     ap.add_argument("--work", required=True, type=Path)
-    ap.add_argument("--seconds", type=float, default=10.5, help="simulated seconds recorded")
+    ap.add_argument("--seconds", type=float, default=16.0, help="simulated seconds recorded")
     ap.add_argument("--tolerance", type=float, default=1e-9)
     ap.add_argument("--min-control", type=int, default=1000)
     ap.add_argument("--min-vision", type=int, default=250)
-    ap.add_argument("--cost-from-s", type=float, default=1.5,
+    ap.add_argument("--cost-from-s", type=float, default=7.5,
                     help="count the step costs from here on (the contour following; as the host budgets)")
     args = ap.parse_args()
 

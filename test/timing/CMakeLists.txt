@@ -105,14 +105,14 @@ if(NOT VISFORCE_BUDGET_SKIP)
 endif()
 
 # ---- Recorded inputs (docs/timing.md, "Recorded inputs" and "Processor in the loop") ----
-# The fixture records the partitions' I/O of the first 10.5 s of sine_feedforward with the
+# The fixture records the partitions' I/O of the first 16 s of sine_feedforward with the
 # emulator (a fresh recording on every test run; about 6 MB, 0.3 s); the host replay must
 # reproduce the emulator's outputs to the bit; the instruction budgets and the benchmark of the
 # control and vision steps run on it.
 set(pil_recording ${CMAKE_CURRENT_BINARY_DIR}/pil_recording)
 add_test(NAME timing.pil_record
   COMMAND visforce-emu run ${PROJECT_SOURCE_DIR}/host_emu/scenarios/sine_feedforward.toml
-          --out ${CMAKE_CURRENT_BINARY_DIR}/pil_run --set scenario.duration_s=10.5 --no-plots --quiet
+          --out ${CMAKE_CURRENT_BINARY_DIR}/pil_run --set scenario.duration_s=16 --no-plots --quiet
           --record-io ${pil_recording})
 set_tests_properties(timing.pil_record PROPERTIES LABELS "timing" TIMEOUT 120 FIXTURES_SETUP pil_recording)
 add_test(NAME timing.pil_host_replay
@@ -125,10 +125,10 @@ add_test(NAME timing.pil_host_replay_matches_emulator
           --min-control 1000 --min-vision 250)
 set_tests_properties(timing.pil_host_replay_matches_emulator PROPERTIES LABELS "timing" TIMEOUT 120
   FIXTURES_REQUIRED "pil_recording;pil_host_replay")
-# The comparer must notice a different run: the same 10.5 s with another noise seed.
+# The comparer must notice a different run: the same 16 s with another noise seed.
 add_test(NAME timing.pil_record_other_seed
   COMMAND visforce-emu run ${PROJECT_SOURCE_DIR}/host_emu/scenarios/sine_feedforward.toml
-          --out ${CMAKE_CURRENT_BINARY_DIR}/pil_run_seed2 --set scenario.duration_s=10.5 --seed 2 --no-plots --quiet
+          --out ${CMAKE_CURRENT_BINARY_DIR}/pil_run_seed2 --set scenario.duration_s=16 --seed 2 --no-plots --quiet
           --record-io ${CMAKE_CURRENT_BINARY_DIR}/pil_recording_seed2)
 set_tests_properties(timing.pil_record_other_seed PROPERTIES LABELS "timing" TIMEOUT 120
   FIXTURES_SETUP pil_recording_seed2)
@@ -148,10 +148,11 @@ if(TARGET bench_replay)
   set_tests_properties(timing.bench_replay.smoke PROPERTIES FIXTURES_REQUIRED pil_recording
     ENVIRONMENT VISFORCE_PIL_RECORDING=${pil_recording})
 endif()
-# The steps of the contour following (from 1.5 s on): 800 control steps, 200 vision steps.
+# The steps of the contour following (the main subtask runs from 7.45 s): 800 control and 200
+# vision steps from 7.5 s on.
 visforce_instruction_budget(control_step_recorded ITERATIONS 800
-  COMMAND $<TARGET_FILE:callgrind_replay> ${pil_recording} control {n} --from-s 1.5)
+  COMMAND $<TARGET_FILE:callgrind_replay> ${pil_recording} control {n} --from-s 7.5)
 visforce_instruction_budget(vision_step_recorded ITERATIONS 200
-  COMMAND $<TARGET_FILE:callgrind_replay> ${pil_recording} vision {n} --from-s 1.5)
+  COMMAND $<TARGET_FILE:callgrind_replay> ${pil_recording} vision {n} --from-s 7.5)
 set_tests_properties(timing.instructions.control_step_recorded timing.instructions.vision_step_recorded
   PROPERTIES FIXTURES_REQUIRED pil_recording)

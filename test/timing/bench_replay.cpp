@@ -1,15 +1,18 @@
 // Wall time of the partition steps on RECORDED inputs (docs/timing.md, "Recorded inputs"): the
 // control and the vision step of a recording of an emulator run (visforce-emu run ...
 // --record-io DIR), replayed in the emulator's order through the real partitions; each
-// benchmark iteration is one step of the recording (from --from-s on, 1.5 s by default: the
-// contour following of sine_feedforward), timed alone (manual time), cycling through the
-// recording as often as the benchmark needs.
+// benchmark iteration is one step of the recording (from --from-s on, 7.5 s by default: the
+// contour following of sine_feedforward, whose main subtask starts at 7.45 s), timed alone (manual time), cycling through the
+// recording as often as the benchmark needs. The *Cpu variants time the step by the thread's CPU
+// clock instead of the wall clock.
 //
-//   bench_replay --recording=DIR [--from-s=1.5] --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   bench_replay --recording=DIR [--from-s=7.5] --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //
 // Without --recording the folder comes from VISFORCE_PIL_RECORDING. No recording: the
 // benchmarks report an error and the program exits 1.
 #include <benchmark/benchmark.h>
+
+#include <time.h>
 
 #include <chrono>
 #include <cstdio>
@@ -26,7 +29,7 @@ using visforce::timing::RecordedReplay;
 using visforce::timing::Recording;
 
 std::string g_dir;
-double g_from_s = 1.5;
+double g_from_s = 7.5;
 std::unique_ptr<Recording> g_recording;
 bool g_failed = false;
 
@@ -35,7 +38,15 @@ std::uint64_t now_ns() {
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count());
 }
 
-void bench_step(benchmark::State& state, bool vision) {
+// The step's thread CPU time: on a shared machine it leaves out the time other processes held
+// the core (a clock_gettime call more per step, about 0.1-0.3 µs).
+std::uint64_t cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000u + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+void bench_step(benchmark::State& state, bool vision, std::uint64_t (*clock)()) {
   if (!g_recording) {
     g_failed = true;
     state.SkipWithError("no recording: pass --recording=DIR or set VISFORCE_PIL_RECORDING");
@@ -43,7 +54,7 @@ void bench_step(benchmark::State& state, bool vision) {
   }
   const auto from_us = static_cast<std::int64_t>(g_from_s * 1e6);
   auto replay = std::make_unique<RecordedReplay>(*g_recording);
-  auto clocks = [&](RecordedReplay& r) { r.rig().set_step_clocks(vision ? nullptr : now_ns, vision ? now_ns : nullptr); };
+  auto clocks = [&](RecordedReplay& r) { r.rig().set_step_clocks(vision ? nullptr : clock, vision ? clock : nullptr); };
   clocks(*replay);
   std::uint64_t steps = 0;
   for (auto _ : state) {
@@ -69,10 +80,14 @@ void bench_step(benchmark::State& state, bool vision) {
   state.counters["steps"] = static_cast<double>(steps);
 }
 
-void BM_ControlStepRecorded(benchmark::State& state) { bench_step(state, false); }
-void BM_VisionStepRecorded(benchmark::State& state) { bench_step(state, true); }
+void BM_ControlStepRecorded(benchmark::State& state) { bench_step(state, false, now_ns); }
+void BM_VisionStepRecorded(benchmark::State& state) { bench_step(state, true, now_ns); }
+void BM_ControlStepRecordedCpu(benchmark::State& state) { bench_step(state, false, cpu_ns); }
+void BM_VisionStepRecordedCpu(benchmark::State& state) { bench_step(state, true, cpu_ns); }
 BENCHMARK(BM_ControlStepRecorded)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_VisionStepRecorded)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ControlStepRecordedCpu)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_VisionStepRecordedCpu)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

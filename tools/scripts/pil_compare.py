@@ -11,8 +11,11 @@ replay's checks replay_mismatches and pil_late).
 
 Rules: both files must have the same records with the same fields in the same order; integer
 values (phases, CAN frames, counters, time stamps) must be equal; doubles must be equal to the
-bit, or within |a - b| <= tolerance * max(1, |a|, |b|) (docs/timing.md gives the reason for a
-tolerance across compilers and C libraries). replay_mismatches and pil_late must be 0 in every
+bit, or within |a - b| <= tolerance * range, where range is the largest |value| the field takes
+in the reference over the whole run (the channel's range, so that a value that is a small
+difference of large terms, like a moment, is judged on the scale of its channel; a field that
+is always 0 in the reference must stay 0). docs/timing.md gives the reason for a tolerance
+across compilers and C libraries. replay_mismatches and pil_late must be 0 in every
 record of both. Prints how many doubles were bit-identical and the largest deviations; exit 0
 when everything holds, 1 otherwise, 2 for unreadable input.
 """
@@ -89,6 +92,13 @@ def compare(side: str, ref: Outputs, cand: Outputs, tol: float) -> dict:
             for field, kind, raw in values:
                 if field in checks and as_int(raw) != 0:
                     err(f"{which} step {index} (t = {t} us): {outs.name(field)} = {as_int(raw)}")
+    ranges: dict[int, float] = {}
+    for _, _, values in ref.records:
+        for field, kind, raw in values:
+            if kind == 1:
+                v = abs(as_float(raw))
+                if math.isfinite(v) and v > ranges.get(field, 0.0):
+                    ranges[field] = v
     n = min(len(ref.records), len(cand.records))
     if len(ref.records) != len(cand.records):
         err(f"{len(ref.records)} reference records but {len(cand.records)} candidate records; comparing the first {n}")
@@ -122,8 +132,8 @@ def compare(side: str, ref: Outputs, cand: Outputs, tol: float) -> dict:
                 res["doubles_bit_identical"] += 1
                 continue
             d = abs(a - b)
-            scale = max(1.0, abs(a), abs(b))
-            rel = d / scale
+            scale = ranges.get(field, 0.0)
+            rel = d / scale if scale > 0.0 else math.inf
             name = ref.name(field)
             res["deviating_fields"][name] = res["deviating_fields"].get(name, 0) + 1
             if d > res["max_abs_deviation"]:
@@ -132,7 +142,7 @@ def compare(side: str, ref: Outputs, cand: Outputs, tol: float) -> dict:
                 res["max_rel_deviation"] = rel
                 res["worst"] = {"step": ri, "t_us": rt, "field": label, "reference": a, "candidate": b}
             if not (rel <= tol):
-                err(f"{where}: {label}: {a!r} vs {b!r} (scaled deviation {rel:.3g} > {tol:g})")
+                err(f"{where}: {label}: {a!r} vs {b!r} (deviation {rel:.3g} of the field's range {scale:.6g} > {tol:g})")
     return res
 
 
@@ -162,8 +172,8 @@ def main() -> int:
                 f"bit-identical")
         if r["doubles"] != identical:
             w = r["worst"]
-            line += (f"; max deviation {r['max_abs_deviation']:.3g} (scaled {r['max_rel_deviation']:.3g}, "
-                     f"{w['field']} at step {w['step']})")
+            line += (f"; max deviation {r['max_abs_deviation']:.3g}, largest relative to its field's range "
+                     f"{r['max_rel_deviation']:.3g} ({w['field']} at step {w['step']})")
             fields = ", ".join(f"{k} {v}" for k, v in sorted(r["deviating_fields"].items(), key=lambda kv: -kv[1])[:8])
             line += f"; deviating values by field: {fields}"
         print(line)
