@@ -23,13 +23,6 @@ const char* to_string(ReplayError e) {
   return "unknown_replay_error";
 }
 
-std::size_t MemorySource::read(void* dst, std::size_t n) {
-  const std::size_t k = n < size_ - pos_ ? n : size_ - pos_;
-  if (k > 0) std::memcpy(dst, data_ + pos_, k);
-  pos_ += k;
-  return k;
-}
-
 bool read_exact(ReplaySource& src, void* dst, std::size_t n) {
   auto* p = static_cast<std::uint8_t*>(dst);
   while (n > 0) {

@@ -16,6 +16,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 
 #include "partitions/control_partition.hpp"
@@ -54,7 +55,14 @@ class ReplaySource {
 class MemorySource final : public ReplaySource {
  public:
   MemorySource(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
-  std::size_t read(void* dst, std::size_t n) override;
+  // Inline (no key function): host code built with RTTI, e.g. under UBSan's vptr check, then
+  // gets the typeinfo the firmware-side library (built without RTTI) does not provide.
+  std::size_t read(void* dst, std::size_t n) override {
+    const std::size_t k = n < size_ - pos_ ? n : size_ - pos_;
+    if (k > 0) std::memcpy(dst, data_ + pos_, k);
+    pos_ += k;
+    return k;
+  }
 
  private:
   const std::uint8_t* data_;
