@@ -2,6 +2,9 @@
 
 namespace visforce::hal::replay {
 
+ReplayHal::ReplayHal() = default;
+ReplayHal::~ReplayHal() = default;
+
 void ReplayCursor::begin(const std::uint8_t* calls, std::size_t bytes, TimeUs t_us, OutputRecord* out) {
   r_ = ByteReader(calls, bytes);
   out_ = out;

@@ -122,7 +122,10 @@ class ReplayWatchdog final : public Watchdog {
 /// The seven devices over one cursor, as the Hal bundle a partition is built with.
 class ReplayHal {
  public:
-  ReplayHal() = default;
+  // Out of line, so that host code built with RTTI (UBSan's vptr check) never touches the
+  // devices' types, whose typeinfo this library (built without RTTI) does not provide.
+  ReplayHal();
+  ~ReplayHal();
   ReplayHal(const ReplayHal&) = delete;
   ReplayHal& operator=(const ReplayHal&) = delete;
 
