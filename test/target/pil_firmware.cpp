@@ -28,6 +28,7 @@
 #include <optional>
 
 #include "board.hpp"
+#include "cmdline.hpp"
 #include "replay/replay_rig.hpp"
 #include "run_loop.hpp"
 #include "semihosting.hpp"
@@ -89,25 +90,6 @@ void say(const char* text) { sh::write0(text); }
   sh::exit(false);
 }
 
-/// The value of `key` (up to the next space) in the command line.
-bool argument(const char* cmdline, const char* key, char* out, std::size_t capacity) {
-  for (const char* s = cmdline; *s; ++s) {
-    if (s != cmdline && s[-1] != ' ') continue;
-    const char* a = s;
-    const char* k = key;
-    while (*k && *a == *k) {
-      ++a;
-      ++k;
-    }
-    if (*k != '\0') continue;
-    std::size_t n = 0;
-    while (*a && *a != ' ' && n + 1 < capacity) out[n++] = *a++;
-    out[n] = '\0';
-    return n > 0;
-  }
-  return false;
-}
-
 int open_in(const char* dir, const char* file, sh::OpenMode mode) {
   Text<300> path;
   path << dir << "/" << file;
@@ -166,7 +148,8 @@ int main() {
   if (sh::get_cmdline(g_cmdline, sizeof g_cmdline) < 0) fail("no semihosting command line");
   char in_dir[240];
   char out_dir[240];
-  if (!argument(g_cmdline, "in=", in_dir, sizeof in_dir) || !argument(g_cmdline, "out=", out_dir, sizeof out_dir)) {
+  if (!cmdline_argument(g_cmdline, "in=", in_dir, sizeof in_dir) ||
+      !cmdline_argument(g_cmdline, "out=", out_dir, sizeof out_dir)) {
     fail("usage: -append \"in=RECORDING_DIR out=OUTPUT_DIR\"");
   }
   {
@@ -186,7 +169,7 @@ int main() {
                 sizeof g_vision_out);
   char cost_from[24];
   std::int64_t cost_from_ms = 0;
-  if (argument(g_cmdline, "cost_from_ms=", cost_from, sizeof cost_from)) {
+  if (cmdline_argument(g_cmdline, "cost_from_ms=", cost_from, sizeof cost_from)) {
     for (const char* c = cost_from; *c >= '0' && *c <= '9'; ++c) cost_from_ms = cost_from_ms * 10 + (*c - '0');
   }
   g_rig->set_step_clocks(run_loop::now_ticks, run_loop::now_ticks, cost_from_ms * 1000);

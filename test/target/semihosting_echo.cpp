@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "cmdline.hpp"
 #include "pil_kernel.hpp"
 #include "registers.hpp"
 #include "semihosting.hpp"
@@ -42,38 +43,6 @@ visforce::pil::ForceKernel g_kernel;
   line << "semihosting-echo: FAILED: " << what << "\n";
   sh::write0(line.c_str());
   sh::exit(false);
-}
-
-/// What follows `prefix` in the first space-separated word of the command line that starts
-/// with it, or null.
-const char* after_prefix(const char* cmdline, const char* prefix) {
-  for (const char* s = cmdline; *s; ++s) {
-    if (s != cmdline && s[-1] != ' ') continue;
-    const char* a = s;
-    const char* k = prefix;
-    while (*k && *a == *k) {
-      ++a;
-      ++k;
-    }
-    if (*k == '\0') return a;
-  }
-  return nullptr;
-}
-
-/// Copies the value of `key` (up to the next space) out of the command line.
-bool argument(const char* cmdline, const char* key, char* out, std::size_t capacity) {
-  const char* a = after_prefix(cmdline, key);
-  if (a == nullptr) return false;
-  std::size_t n = 0;
-  while (*a && *a != ' ' && n + 1 < capacity) out[n++] = *a++;
-  out[n] = '\0';
-  return n > 0;
-}
-
-/// True when `word` is a whole word of the command line.
-bool has_word(const char* cmdline, const char* word) {
-  const char* a = after_prefix(cmdline, word);
-  return a != nullptr && (*a == '\0' || *a == ' ');
 }
 
 std::uint32_t systick() { return cm7::reg(cm7::kSysTickVal) & kSysTickMask; }
@@ -116,11 +85,11 @@ std::uint32_t ticks_of(visforce::timing::StepKernel k, long n, double& sink) {
 
 int main() {
   if (sh::get_cmdline(g_cmdline, sizeof g_cmdline) < 0) fail("no semihosting command line");
-  if (has_word(g_cmdline, "steps")) count_steps();
+  if (visforce::board::cmdline_has_word(g_cmdline, "steps")) count_steps();
   char in_path[240];
   char out_path[240];
-  if (!argument(g_cmdline, "in=", in_path, sizeof in_path) ||
-      !argument(g_cmdline, "out=", out_path, sizeof out_path)) {
+  if (!visforce::board::cmdline_argument(g_cmdline, "in=", in_path, sizeof in_path) ||
+      !visforce::board::cmdline_argument(g_cmdline, "out=", out_path, sizeof out_path)) {
     fail("usage: -append \"in=INPUT out=OUTPUT\"");
   }
   const int in = sh::open(in_path, sh::OpenMode::read_binary);
