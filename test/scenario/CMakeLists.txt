@@ -1,6 +1,6 @@
-# Closed-loop scenario tests (label `scenario`): the emulator in lockstep (and one short
-# real-time run). They run in every host preset; each is a few seconds at most, so the
-# sanitizer presets keep them (docs/building.md). The skills layer's own closed-loop tests are
+# Closed-loop scenario tests: the emulator in lockstep (and one short real-time run). They run
+# in host and host-asan; scenario_emu, which holds the real-time run, is labelled `threads`
+# (test/CMakeLists.txt) and so also runs under host-tsan (docs/building.md). The skills layer's own closed-loop tests are
 # the files skill_*.cpp here; they build into scenario_skills.
 visforce_unit_test(scenario_emu
   SOURCES test_scenarios.cpp

@@ -107,10 +107,11 @@ function(visforce_unit_test name)
   if(NOT M_TIMEOUT)
     set(M_TIMEOUT 300)
   endif()
-  # The executables that exercise threads (VISFORCE_THREAD_TESTS, test/CMakeLists.txt) also
-  # carry the label `threads`: the host-tsan preset builds and runs only those.
+  # The executables that exercise threads (VISFORCE_THREAD_TESTS, test/CMakeLists.txt) are
+  # labelled `threads` instead: the host-tsan preset builds and runs only those. (One label:
+  # gtest_discover_tests flattens a list of labels into separate property arguments.)
   if(name IN_LIST VISFORCE_THREAD_TESTS)
-    list(APPEND M_LABELS threads)
+    set(M_LABELS threads)
   endif()
   add_executable(${name} ${M_SOURCES})
   if(name IN_LIST VISFORCE_THREAD_TESTS AND TARGET visforce_thread_tests)
