@@ -15,7 +15,10 @@ add_custom_target(visforce_thread_tests)
 add_subdirectory(support)
 add_subdirectory(unit)
 add_subdirectory(tools)
-add_subdirectory(timing)
+# Timing (benchmarks, instruction budgets) means nothing under a sanitizer's instrumentation.
+if(NOT VISFORCE_SANITIZER)
+  add_subdirectory(timing)
+endif()
 add_subdirectory(fuzz)
 add_subdirectory(scenario)
 
