@@ -7,7 +7,7 @@ visforce_firmware_module(visforce_partitions
     control_partition.cpp
     vision_partition.cpp
   DEPENDS visforce_core visforce_rt visforce_robot visforce_force visforce_vision visforce_tff
-          visforce_skills visforce_hal_interfaces visforce_hal_kuka361 visforce_hal_schunk)
+          visforce_skills visforce_safety visforce_hal_interfaces visforce_hal_kuka361 visforce_hal_schunk)
 
 # skill_registry.cpp includes skills/registry.hpp when it exists (__has_include), which a
 # compiler's dependency file cannot record while the header is missing: rebuild it whenever the

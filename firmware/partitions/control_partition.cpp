@@ -1,12 +1,19 @@
 #include "partitions/control_partition.hpp"
 
 #include <cmath>
+#include <limits>
+
+#include "partitions/contour_features.hpp"
 
 namespace visforce::partitions {
 
 namespace {
 
 using hal::kuka361::DriveState;
+
+// The work the outputs stage reports to the StageClock (hal/stage_clock.hpp), per part.
+constexpr std::uint32_t kOutputsSolve = 1;   // relation, (A.9), damped joint solve
+constexpr std::uint32_t kOutputsDrives = 2;  // drive sequencing and references
 using hal::schunk::SchunkStatus;
 
 // Whether a startup failure of the SCHUNK driver is final (no retry left).
@@ -26,6 +33,13 @@ Pose turn_about_z(const Pose& T, double angle) {
   return out;
 }
 
+// The supervisor's own limits: the configuration's, with the robot's joint limits.
+safety::SupervisorConfig supervisor_config(const FirmwareConfig& cfg) {
+  safety::SupervisorConfig c = cfg.safety.supervisor;
+  c.joints = cfg.robot.limits;
+  return c;
+}
+
 }  // namespace
 
 Pose task_frame_at_entry(const FirmwareConfig& cfg, std::uint8_t subtask) {
@@ -43,9 +57,13 @@ ControlPartition::ControlPartition(hal::Hal& hal, Channels& channels, const Firm
       ch_(channels),
       cfg_(config),
       skills_(skills),
+      own_stage_clock_(hal.clock),
+      stage_clock_(hal.stage_clock != nullptr ? *hal.stage_clock : static_cast<hal::StageClock&>(own_stage_clock_)),
       robot_(config.robot.signs),
       drives_(hal.analog_out, hal.encoders, hal.digital_io, hal.watchdog, devices.drives),
-      schunk_(hal.can, devices.schunk) {
+      schunk_(hal.can, devices.schunk),
+      supervisor_(supervisor_config(config)),
+      degradation_(config.timing.control) {
   const double rate = config.control.rate_hz > 0.0 ? config.control.rate_hz : kRateHz;
   period_us_ = static_cast<TimeUs>(std::llround(1e6 / rate));
   const auto filter = butterworth_lowpass2(rate, config.force.filter_cutoff_hz);
@@ -75,7 +93,8 @@ void ControlPartition::process_force(const hal::schunk::FtSample& sample, TimeUs
   force_status_ = sample.status;
   const Mat3 R_abs_fs = kin_.T_abs_ee.linear() * cfg_.force.T_ee_fs.linear();
   if (!sample.valid()) {
-    if (phase_ == ControlPhase::taring || phase_ == ControlPhase::running) {
+    // While running, the supervisor judges the sample's age (ft_sample_stale) and status.
+    if (phase_ == ControlPhase::taring) {
       if (++missing_samples_ > cfg_.force.max_missing_samples) stop(StopReason::force_sensor_failed, now);
     }
     return;
@@ -102,8 +121,67 @@ void ControlPartition::process_force(const hal::schunk::FtSample& sample, TimeUs
 }
 
 void ControlPartition::step(TimeUs now) {
+  // A release that finds the previous cycle unfinished (in lockstep: its simulated end lies
+  // after `now`) starts nothing; the monitor counts the slip.
+  if (!monitor_.release(now)) return;
+  cycle_now_ = now;
+  stamp_ = stage_clock_.cycle_start(hal::PartitionId::control, now);
+  cycle_stamp_ = stamp_;
+  monitor_.begin_cycle(stamp_);
+  run_cycle(now);
+  end_cycle();
+}
+
+TimeUs ControlPartition::lap(rt::ControlStage s, std::uint32_t work) {
+  const TimeUs t = stage_clock_.stage_end(hal::PartitionId::control, static_cast<std::uint8_t>(s), work);
+  const TimeUs d = t - stamp_;
+  stamp_ = t;
+  monitor_.mark(t);
+  return d;
+}
+
+void ControlPartition::stage_end(rt::ControlStage s, std::uint32_t work) { monitor_.record_stage(s, lap(s, work)); }
+
+void ControlPartition::push_event(const PartitionEvent& e) { ch_.control_events.push(e, e.t_us); }
+
+void ControlPartition::end_cycle() {
+  const rt::CycleReport r = monitor_.end_cycle(stamp_);
+  last_cycle_ = r;
+  const rt::DegradationEvent d = degradation_.update(r.overrun, r.cycle);
+  if (degradation_.level() == rt::DegradationLevel::degraded) ++degraded_cycles_;
+  if (r.overrun) {
+    PartitionEvent e;
+    e.t_us = cycle_now_;
+    e.partition = static_cast<std::uint8_t>(hal::PartitionId::control);
+    e.kind = EventKind::overrun;
+    e.cycle = r.cycle;
+    e.duration_us = r.duration_us;
+    e.budget_us = monitor_.budget().cycle_budget_us;
+    e.stage_overruns = r.stage_overruns;
+    e.worst_stage = r.worst_stage;
+    e.worst_stage_us = monitor_.stage(static_cast<std::size_t>(r.worst_stage)).last_us();
+    e.level = d.level;
+    e.consecutive = d.consecutive_overruns;
+    push_event(e);
+  }
+  if (d.changed) {
+    PartitionEvent e;
+    e.t_us = cycle_now_;
+    e.partition = static_cast<std::uint8_t>(hal::PartitionId::control);
+    e.kind = EventKind::level_change;
+    e.cycle = r.cycle;
+    e.level = d.level;
+    e.previous = d.previous;
+    e.consecutive = d.consecutive_overruns;
+    push_event(e);
+  }
+}
+
+void ControlPartition::run_cycle(TimeUs now) {
   ++steps_;
   last_step_us_ = now;
+  // The watchdog's state before this cycle's kick: expired means the previous kick is too old.
+  const bool watchdog_expired = steps_ > 1 && hal_.watchdog.expired(now);
   hal_.watchdog.kick(now);
   skill_out_ = SkillControlOutput{};
 
@@ -115,10 +193,18 @@ void ControlPartition::step(TimeUs now) {
   }
 
   // Sensors: joints, kinematics, force.
-  drives_.read_joints(now, q_);
+  encoder_status_ = drives_.read_joints(now, q_);
+  if (encoder_status_ == hal::HalStatus::ok) {
+    const double dt = static_cast<double>(period_us_) * 1e-6;
+    qdot_ = have_q_prev_ ? JointVec((q_ - q_prev_) / dt) : JointVec::Zero();
+    q_prev_ = q_;
+    have_q_prev_ = true;
+  }
   kin_ = robot_.kinematics(q_);
+  stage_end(rt::ControlStage::kinematics, 1);
   schunk_.cycle(now);
   process_force(schunk_.latest(now), now);
+  stage_end(rt::ControlStage::force_acquisition, 1);
 
   if (phase_ == ControlPhase::starting) {
     if (schunk_.running() && drives_.state() == DriveState::enabled) {
@@ -132,11 +218,82 @@ void ControlPartition::step(TimeUs now) {
   }
 
   qd_cmd_.setZero();
-  if (phase_ == ControlPhase::running) run_program(now);
+  if (phase_ == ControlPhase::running) {
+    run_program(now);
+    if (phase_ == ControlPhase::running) {
+      safety::SafetyInputs in = safety_inputs(now, V_tf_cmd_, qd_cmd_);
+      in.watchdog_expired = watchdog_expired;
+      supervise(now, in);
+      stage_end(rt::ControlStage::safety, 1);
+    }
+  }
 
   drive_status_ = drives_.step(now, qd_cmd_);
+  if (drive_status_.state == DriveState::tripped && phase_ == ControlPhase::running) {
+    // The drive layer stopped on its own in this step (emergency stop, drive fault, watchdog,
+    // output error): the supervisor names it, so that every stop while running has a trip.
+    safety::SafetyInputs in = safety_inputs(now, Twist::Zero(), JointVec::Zero());
+    in.watchdog_expired = watchdog_expired || drives_.latched_reason() == hal::kuka361::StopReason::watchdog_expired;
+    if (drives_.latched_reason() == hal::kuka361::StopReason::output_error) in.analog_status = hal::HalStatus::io_error;
+    supervise(now, in);
+  }
   if (drive_status_.state == DriveState::tripped && !terminal(phase_)) stop(StopReason::drives_tripped, now);
+  monitor_.record_stage(rt::ControlStage::outputs, solve_us_ + lap(rt::ControlStage::outputs, kOutputsDrives));
+  solve_us_ = 0;
+  record_.exec_us = rt::clamp_duration_us(stamp_ - cycle_stamp_);
   publish(now);
+  stage_end(rt::ControlStage::logging, 1);
+}
+
+safety::SafetyInputs ControlPartition::safety_inputs(TimeUs now, const Twist& V_tf_cmd,
+                                                     const JointVec& qdot_cmd) const {
+  safety::SafetyInputs in;
+  in.now_us = now;
+  in.cycle = steps_;
+  in.ft = schunk_.latest(now);
+  in.W_tf = W_tf_;
+  in.q = q_;
+  in.qdot = qdot_;
+  in.V_tf_cmd = V_tf_cmd;
+  in.qdot_cmd = qdot_cmd;
+  in.vision.have = vision_info_.status != rt::ReadStatus::no_data;
+  in.vision.age_us = vision_info_.age;
+  in.can_state = hal_.can.state();
+  in.encoder_status = encoder_status_;
+  // The drive layer trips itself on encoder and output errors; the supervisor has its own
+  // names for those (encoder_fault, analog_fault).
+  const hal::kuka361::StopReason dr = drives_.latched_reason();
+  in.drives_tripped = drives_.state() == DriveState::tripped && dr != hal::kuka361::StopReason::encoder_error &&
+                      dr != hal::kuka361::StopReason::output_error &&
+                      dr != hal::kuka361::StopReason::watchdog_expired;
+  in.timing_safe_stop = degradation_.level() == rt::DegradationLevel::safe_stop;
+  return in;
+}
+
+void ControlPartition::supervise(TimeUs now, const safety::SafetyInputs& in) {
+  verdict_ = supervisor_.check(in);
+  const safety::StopCommand cmd = safety::stop_command(verdict_);
+  if (cmd.zero_twist) {
+    V_tf_cmd_.setZero();
+    qd_cmd_.setZero();
+    ee_omega_z_ = 0.0;
+  }
+  if (cmd.trip_drives) drives_.trip(cmd.drive_reason, now);
+  if (verdict_.new_trip) {
+    PartitionEvent e;
+    e.t_us = now;
+    e.partition = static_cast<std::uint8_t>(hal::PartitionId::control);
+    e.kind = EventKind::safety_trip;
+    e.cycle = steps_;
+    e.level = degradation_.level();
+    e.trip = verdict_.trip;
+    push_event(e);
+  }
+  if (verdict_.tripped && !terminal(phase_)) {
+    stop(StopReason::safety_trip, now, skill_);
+    V_tf_cmd_.setZero();
+    qd_cmd_.setZero();
+  }
 }
 
 void ControlPartition::enter_subtask(std::uint8_t index, TimeUs now) {
@@ -155,12 +312,48 @@ void ControlPartition::enter_subtask(std::uint8_t index, TimeUs now) {
     hooks_ = skills_.find(skill_);
     if (hooks_ == nullptr) stop(StopReason::skill_missing, now, skill_);
   }
+  set_task_limits(now);
+}
+
+void ControlPartition::set_task_limits(TimeUs now) {
+  const SafetySettings& ss = cfg_.safety;
+  safety::TaskLimits limits = ss.task;
+  limits.max_force_n = cfg_.force.force_limit_n;
+  limits.max_torque_nmm = cfg_.force.moment_limit_nmm;
+  limits.vision.max_age_us = cfg_.control.controller.max_feature_age_us;
+  limits.vision.required =
+      ss.task.vision.required || uses_vision_features(*spec_) || (hooks_ != nullptr && hooks_->vision_process != nullptr);
+  if (hooks_ != nullptr && hooks_->safety_limits != nullptr) hooks_->safety_limits(cfg_, *spec_, limits);
+  if (ss.subtask_set[active_]) limits = ss.subtask[active_];
+  supervisor_.set_task_limits(limits, now);
+  vision_stale_logged_ = false;
+}
+
+void ControlPartition::log_vision_use(TimeUs now) {
+  const bool stale = vision_use_ == safety::VisionUse::hold || vision_use_ == safety::VisionUse::slow_down;
+  if (stale == vision_stale_logged_) return;
+  vision_stale_logged_ = stale;
+  PartitionEvent e;
+  e.t_us = now;
+  e.partition = static_cast<std::uint8_t>(hal::PartitionId::control);
+  e.kind = stale ? EventKind::vision_stale : EventKind::vision_fresh;
+  e.cycle = steps_;
+  e.level = degradation_.level();
+  e.value = static_cast<std::uint8_t>(vision_use_);
+  e.consecutive = 0;
+  push_event(e);
 }
 
 void ControlPartition::fill_vision_inputs(TimeUs now) {
   vision_info_ = ch_.vision.fetch(now, cfg_.control.controller.max_feature_age_us);
   const VisionResult& v = ch_.vision.value();
-  const bool have = vision_info_.status != rt::ReadStatus::no_data && v.subtask == active_;
+  // The task's vision policy first: a result it calls too old is not fed to the controller.
+  safety::VisionInput vin;
+  vin.have = vision_info_.status != rt::ReadStatus::no_data;
+  vin.age_us = vision_info_.age;
+  vision_use_ = supervisor_.judge_vision(vin);
+  const bool fresh = vision_use_ == safety::VisionUse::use || vision_use_ == safety::VisionUse::not_required;
+  const bool have = fresh && vision_info_.usable() && v.subtask == active_;
   for (int i = 0; i < tff::kAxisCount; ++i) {
     tff::FeatureInput& f = inputs_.feature[i];
     f.valid = have && v.feature_valid[i];
@@ -172,11 +365,11 @@ void ControlPartition::fill_vision_inputs(TimeUs now) {
   }
 }
 
-void ControlPartition::apply_setpoint_scale(const Vec6& scale) {
+void ControlPartition::apply_setpoint_scale(const Vec6& scale, double speed_scale) {
   for (int i = 0; i < tff::kAxisCount; ++i) {
     const tff::DirectionSpec& d = spec_->dir[i];
     tff::DirectionSpec& w = work_spec_.dir[i];
-    w.velocity = d.velocity * scale(i);
+    w.velocity = d.velocity * scale(i) * speed_scale;
     w.force.setpoint = d.force.setpoint * scale(i);
     w.vision.setpoint = d.vision.setpoint * scale(i);
   }
@@ -191,6 +384,7 @@ void ControlPartition::run_program(TimeUs now) {
 
   if (!program_started_) {
     program_started_ = true;
+    supervisor_ = safety::SafetySupervisor(supervisor_config(cfg_));  // the configuration as it is now
     sequencer_.start(program, inputs_, now);
     enter_subtask(sequencer_.active(), now);
     if (phase_ != ControlPhase::running) return;
@@ -234,29 +428,31 @@ void ControlPartition::run_program(TimeUs now) {
   if (hooks_ != nullptr && hooks_->control_prepare != nullptr) {
     hooks_->control_prepare(hooks_->control_state, ctx_, inputs_, skill_out_);
   }
-  apply_setpoint_scale(skill_out_.setpoint_scale);
+  // Velocity set-points: the stale-vision policy (hold 0, slow_down) times the degradation level.
+  speed_scale_ = supervisor_.speed_scale(vision_use_) * degradation_.speed_scale();
+  log_vision_use(now);
+  apply_setpoint_scale(skill_out_.setpoint_scale, speed_scale_);
   controller_ = tff::compute_command(work_spec_, inputs_, cfg_.control.controller);
   if (hooks_ != nullptr && hooks_->control_finish != nullptr) {
     hooks_->control_finish(hooks_->control_state, ctx_, controller_, skill_out_);
   }
   entered_ = false;
+  stage_end(rt::ControlStage::hybrid_controller, hooks_ != nullptr ? 2u : 1u);
   if (skill_out_.fail) {
     stop(StopReason::skill_failed, now, skill_);
     return;
   }
 
-  // Safety: the contact force and the command itself.
-  const double f = W_tf_.head<3>().norm();
-  const double m = W_tf_.tail<3>().norm();
-  if (have_force_ && (f > cfg_.force.force_limit_n || m > cfg_.force.moment_limit_nmm)) {
-    stop(StopReason::force_limit, now);
-    return;
-  }
+  // The command; the safety supervisor checks it (limits, finiteness) before the drives.
   Twist V = controller_.V_tf_cmd + skill_out_.V_tf_add;
   const bool rotate_ee = skill_out_.ee_rotation;
   ee_omega_z_ = rotate_ee ? skill_out_.ee_omega_z : 0.0;
+  V_tf_cmd_ = V;
   if (!V.allFinite() || !std::isfinite(ee_omega_z_)) {
-    stop(StopReason::command_invalid, now);
+    // Nothing of it reaches the joints; the supervisor trips non_finite on V_tf_cmd.
+    if (!std::isfinite(ee_omega_z_)) V_tf_cmd_(5) = ee_omega_z_;
+    qd_cmd_.setZero();
+    solve_us_ = lap(rt::ControlStage::outputs, 0);
     return;
   }
   if (skill_out_.set_relation) T_ee_tf_ = skill_out_.T_ee_tf;
@@ -271,12 +467,13 @@ void ControlPartition::run_program(TimeUs now) {
   }
   const Twist V_ee = robot::task_twist_to_ee(T_ee_tf_, V_robot);  // (A.9)
   joint_cmd_ = robot::twist_to_joint_velocities(kin_.J_ee, V_ee, cfg_.robot.limits.qdot_max, cfg_.robot.dls);
+  solve_us_ = lap(rt::ControlStage::outputs, kOutputsSolve);
   if (joint_cmd_.status == robot::JointSolveStatus::invalid_input) {
-    stop(StopReason::command_invalid, now);
+    // A non-finite Jacobian or twist: the supervisor trips non_finite on the command.
+    qd_cmd_.setConstant(std::numeric_limits<double>::quiet_NaN());
     return;
   }
   qd_cmd_ = joint_cmd_.qdot;
-  V_tf_cmd_ = V;
   if (relative_rate != 0.0) {
     // The joint solve may scale the whole twist down (velocity limits): the relation turns
     // by what the robot does, not by what was asked.
@@ -305,6 +502,7 @@ void ControlPartition::publish(TimeUs now) {
   pose_.skill = skill_;
   pose_.phase = phase_;
   pose_.relation = spec_ != nullptr ? spec_->relation : tff::TaskFrameRelation::fixed;
+  pose_.degraded = degradation_.level() != rt::DegradationLevel::nominal;
   ch_.poses.push(pose_, now);
 
   ControlRecord& r = record_;
@@ -346,10 +544,16 @@ void ControlPartition::publish(TimeUs now) {
     r.event_code[i] = skill_out_.events[i].code;
     r.event_value[i] = skill_out_.events[i].value;
   }
+  r.trip = supervisor_.trip().reason;
+  r.vision_use = static_cast<std::uint8_t>(vision_use_);
+  r.speed_scale = speed_scale_;
+  r.timing_level = static_cast<std::uint8_t>(degradation_.level());
   ch_.control_log.push(r, now);
 
   status_.phase = phase_;
   status_.reason = reason_;
+  status_.trip = supervisor_.trip().reason;
+  status_.timing = degradation_.level();
   status_.skill = reason_skill_;
   status_.subtask = active_;
   status_.steps = steps_;

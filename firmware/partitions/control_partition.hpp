@@ -7,9 +7,25 @@
 //   watchdog kick → encoders → q (Kuka361Drives) → SCHUNK driver cycle → force pipeline (bias,
 //   gravity, Butterworth, (A.15) to tf) → FK and Jacobian → newest vision result (stale ones
 //   rejected) → sequencer (until / abort / timeout) → skill prepare → hybrid controller →
-//   skill finish → safety checks → relation update (fixed / variable) → twist → joint
-//   velocities (A.9), DLS → Kuka361Drives → AnalogOut → publish PoseSample, ControlRecord,
+//   skill finish → relation update (fixed / variable) → twist → joint velocities (A.9), DLS →
+//   SafetySupervisor::check → Kuka361Drives → AnalogOut → publish PoseSample, ControlRecord,
 //   ControlStatus.
+//
+// Safety (docs/safety.md): while running, the SafetySupervisor checks every cycle after the
+// controller and the joint solve and before the drives. A trip zeroes the twist and the joint
+// command of this cycle, then trips the drives (0 V, disabled, brakes on) in the same cycle;
+// the partition stops with StopReason::safety_trip and trip() holds the reason and the values.
+// A drive-layer stop while running (watchdog, emergency stop, encoder or output error) goes
+// through the supervisor too, so that every stop while running has a trip reason. The limits
+// of each subtask come from FirmwareConfig::safety and the skill's SkillHooks::safety_limits;
+// a vision result the task's policy calls too old is never fed to the controller (hold or
+// slow_down scale the velocity set-points; stop trips).
+//
+// Timing (docs/timing.md): every cycle is measured stage by stage with rt::ControlMonitor
+// against rt::kControlBudget, stamped by the HAL's StageClock (Hal::clock without one), and
+// rt::DegradationPolicy turns consecutive cycle overruns into the degraded level (velocity
+// set-points scaled, the vision partition told to reduce) and then a safe stop (the supervisor's
+// timing_overrun trip). Overruns, level changes and trips go to Channels::control_events.
 //
 // Phases: starting (SCHUNK start-up, drive enable) → taring (rest readings → force bias) →
 // running (the program) → finished | stopped | error, after which the drives are disabled
@@ -34,6 +50,9 @@
 #include "partitions/skill_hooks.hpp"
 #include "robot/joint_velocity.hpp"
 #include "robot/kuka361.hpp"
+#include "rt/stage_monitor.hpp"
+#include "safety/stop.hpp"
+#include "safety/supervisor.hpp"
 #include "schunk/driver.hpp"
 #include "tff/hybrid_controller.hpp"
 #include "tff/sequencer.hpp"
@@ -74,19 +93,49 @@ class ControlPartition {
   const Pose& T_ee_tf() const { return T_ee_tf_; }
   const force::ForceCalibration& force_calibration() const { return pipeline_.calibration(); }
 
+  // Safety and timing, read-only (telemetry).
+  const safety::SafetySupervisor& supervisor() const { return supervisor_; }
+  /// The latched trip (reason none when the supervisor has not tripped).
+  const safety::TripRecord& trip() const { return supervisor_.trip(); }
+  const rt::ControlMonitor& monitor() const { return monitor_; }
+  const rt::DegradationPolicy& degradation() const { return degradation_; }
+  /// The report of the last completed cycle.
+  const rt::CycleReport& last_cycle() const { return last_cycle_; }
+  /// Releases that found the previous cycle unfinished (the step did nothing).
+  std::uint64_t slips() const { return monitor_.slips(); }
+  /// Cycles in which the degraded level was in force.
+  std::uint64_t degraded_cycles() const { return degraded_cycles_; }
+  /// The vision verdict and speed factor of the last running cycle.
+  safety::VisionUse vision_use() const { return verdict_.vision; }
+  double speed_scale() const { return speed_scale_; }
+
  private:
   void run_program(TimeUs now);
   void enter_subtask(std::uint8_t index, TimeUs now);
   void stop(StopReason reason, TimeUs now, SkillId skill = SkillId::none);
+  void run_cycle(TimeUs now);
+  void set_task_limits(TimeUs now);
+  /// The supervisor's inputs of this cycle (commands as given).
+  safety::SafetyInputs safety_inputs(TimeUs now, const Twist& V_tf_cmd, const JointVec& qdot_cmd) const;
+  /// Checks, and carries out a trip: zero command, drives tripped, stop, event.
+  void supervise(TimeUs now, const safety::SafetyInputs& in);
+  void stage_end(rt::ControlStage s, std::uint32_t work);
+  void end_cycle();
+  void push_event(const PartitionEvent& e);
   void process_force(const hal::schunk::FtSample& sample, TimeUs now);
   void fill_vision_inputs(TimeUs now);
-  void apply_setpoint_scale(const Vec6& scale);
+  void apply_setpoint_scale(const Vec6& scale, double speed_scale);
+  void log_vision_use(TimeUs now);
+  /// Stamps the end of (a part of) stage `s`; returns the time since the previous stamp.
+  TimeUs lap(rt::ControlStage s, std::uint32_t work);
   void publish(TimeUs now);
 
   hal::Hal& hal_;
   Channels& ch_;
   const FirmwareConfig& cfg_;
   SkillRegistry skills_;
+  hal::ClockStageClock own_stage_clock_;
+  hal::StageClock& stage_clock_;
   robot::Kuka361 robot_;
   hal::kuka361::Kuka361Drives drives_;
   hal::schunk::SchunkDriver schunk_;
@@ -135,6 +184,27 @@ class ControlPartition {
   JointVec qd_cmd_ = JointVec::Zero();
 
   hal::kuka361::DriveStatus drive_status_{};
+
+  // Safety.
+  safety::SafetySupervisor supervisor_;
+  safety::SafetyVerdict verdict_{};
+  hal::HalStatus encoder_status_ = hal::HalStatus::ok;
+  JointVec q_prev_ = JointVec::Zero();
+  JointVec qdot_ = JointVec::Zero();
+  bool have_q_prev_ = false;
+  safety::VisionUse vision_use_ = safety::VisionUse::not_required;
+  bool vision_stale_logged_ = false;
+  double speed_scale_ = 1.0;
+
+  // Timing.
+  rt::ControlMonitor monitor_{rt::kControlBudget};
+  rt::DegradationPolicy degradation_;
+  rt::CycleReport last_cycle_{};
+  TimeUs cycle_now_ = 0;
+  TimeUs stamp_ = 0;
+  TimeUs cycle_stamp_ = 0;
+  TimeUs solve_us_ = 0;
+  std::uint64_t degraded_cycles_ = 0;
   ControlRecord record_{};
   PoseSample pose_{};
   ControlStatus status_{};

@@ -14,6 +14,8 @@
 #include "force/force_pipeline.hpp"
 #include "robot/joint_velocity.hpp"
 #include "robot/kuka361.hpp"
+#include "rt/stage_monitor.hpp"
+#include "safety/limits.hpp"
 #include "tff/hybrid_controller.hpp"
 #include "tff/task_spec.hpp"
 #include "vision/camera_model.hpp"
@@ -41,10 +43,12 @@ struct ForceSettings {
   Pose T_ee_fs = Pose::Identity();        ///< sensor frame in the end effector (mounting)
   double filter_cutoff_hz = 2.5;          ///< 2nd-order Butterworth at the control rate (§3.3.2)
   std::uint16_t tare_samples = 20;        ///< rest readings averaged for the bias at start-up
-  /// Consecutive control cycles without a valid F/T sample before the partition stops.
+  /// Consecutive control cycles without a valid F/T sample before the partition stops while
+  /// taring (when running, the safety supervisor's F/T sample age decides).
   std::uint16_t max_missing_samples = 5;
-  /// |F| of the filtered contact force beyond which the partition stops (N); the sensor's
-  /// range is ±450 N.
+  /// The safety supervisor's contact limits of every subtask (TaskLimits::max_force_n and
+  /// max_torque_nmm), |F| and |M| of the filtered contact wrench in tf (N, N·mm); clamped by
+  /// the hard ceilings below the sensor's ±450 N / ±45 N·m range (safety/limits.hpp).
   double force_limit_n = 200.0;
   double moment_limit_nmm = 20000.0;
 };
@@ -91,6 +95,25 @@ struct ControlSettings {
   TimeUs startup_timeout_us = 2'000'000;
 };
 
+/// The safety supervisor's settings (docs/safety.md). The limits of a subtask are `task`, with
+/// ForceSettings' force and moment limits, the vision policy's max_age_us set to the
+/// controller's max_feature_age_us and `vision.required` set when the subtask reads a vision
+/// feature or its skill processes images; then the skill's SkillHooks::safety_limits may
+/// change them; then `subtask[i]` replaces them entirely where `subtask_set[i]`.
+struct SafetySettings {
+  /// The supervisor's own limits; `joints` is replaced by RobotCalibration::limits.
+  safety::SupervisorConfig supervisor{};
+  safety::TaskLimits task{};
+  bool subtask_set[tff::kMaxSubtasks] = {};
+  safety::TaskLimits subtask[tff::kMaxSubtasks] = {};
+};
+
+/// Degradation of both partitions on consecutive cycle overruns (docs/timing.md).
+struct TimingSettings {
+  rt::DegradationConfig control{};
+  rt::DegradationConfig vision{};
+};
+
 /// Everything the partitions are constructed from.
 struct FirmwareConfig {
   RobotCalibration robot{};
@@ -99,6 +122,8 @@ struct FirmwareConfig {
   CameraCalibration camera{};
   VisionSettings vision{};
   ControlSettings control{};
+  SafetySettings safety{};
+  TimingSettings timing{};
   const tff::Program* program = nullptr;  ///< the task program (static storage, not owned)
   /// Per subtask: where its task frame starts (index = subtask index of the program).
   TaskFrameOrigin frame_origin[tff::kMaxSubtasks] = {};

@@ -41,12 +41,22 @@ const char* to_string(StopReason r) {
     case StopReason::skill_failed: return "skill_failed";
     case StopReason::no_program: return "no_program";
     case StopReason::force_sensor_failed: return "force_sensor_failed";
-    case StopReason::force_limit: return "force_limit";
     case StopReason::drives_tripped: return "drives_tripped";
     case StopReason::drives_not_enabled: return "drives_not_enabled";
-    case StopReason::command_invalid: return "command_invalid";
+    case StopReason::safety_trip: return "safety_trip";
   }
   return "unknown_stop_reason";
+}
+
+const char* to_string(EventKind k) {
+  switch (k) {
+    case EventKind::overrun: return "overrun";
+    case EventKind::level_change: return "level_change";
+    case EventKind::safety_trip: return "safety_trip";
+    case EventKind::vision_stale: return "vision_stale";
+    case EventKind::vision_fresh: return "vision_fresh";
+  }
+  return "unknown_event_kind";
 }
 
 const char* to_string(VisionMode m) {

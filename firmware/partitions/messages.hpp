@@ -21,6 +21,8 @@
 #include "core/types.hpp"
 #include "rt/latest_mailbox.hpp"
 #include "rt/spsc_ring.hpp"
+#include "rt/stage_monitor.hpp"
+#include "safety/trip.hpp"
 #include "tff/axis.hpp"
 #include "tff/task_spec.hpp"
 
@@ -33,6 +35,7 @@ inline constexpr std::uint32_t kControlLogCapacity = 128;   ///< 1.28 s of contr
 inline constexpr std::uint32_t kVisionLogCapacity = 64;     ///< 2.56 s of vision records at 25 Hz
 inline constexpr int kSkillPayloadBytes = 256;              ///< skill-defined part of a VisionResult
 inline constexpr int kMaxSkillEvents = 4;                   ///< skill events per control cycle
+inline constexpr std::uint32_t kEventLogCapacity = 64;      ///< timing and safety events (both partitions)
 
 /// The skill layer's entries (firmware/skills), by the name a subtask gives in `skill:` or
 /// implied by its relation (skill_hooks.hpp).
@@ -70,11 +73,10 @@ enum class StopReason : std::uint8_t {
   skill_unknown,        ///< `skill:` names no known skill
   skill_failed,         ///< the skill reported a failure (SkillControlOutput::fail)
   no_program,           ///< the configuration has no program (or an empty one)
-  force_sensor_failed,  ///< the SCHUNK sensor did not start or stopped delivering samples
-  force_limit,          ///< filtered contact force or moment beyond the configured limit
-  drives_tripped,       ///< the drive layer stopped the robot (watchdog, joint range, ...)
+  force_sensor_failed,  ///< the SCHUNK sensor did not start or stopped delivering samples (start-up, taring)
+  drives_tripped,       ///< the drive layer stopped the robot before the program ran (start-up, taring)
   drives_not_enabled,   ///< the enable sequence did not finish in time
-  command_invalid,      ///< a non-finite twist or joint command
+  safety_trip,          ///< the safety supervisor tripped while running: ControlPartition::trip() has the reason
 };
 const char* to_string(StopReason r);
 
@@ -108,6 +110,9 @@ struct PoseSample {
   SkillId skill = SkillId::none;
   ControlPhase phase = ControlPhase::starting;
   tff::TaskFrameRelation relation = tff::TaskFrameRelation::fixed;
+  /// The control partition is degraded (consecutive overruns): the vision partition reduces
+  /// its processing too (docs/timing.md, "Degradation").
+  bool degraded = false;
 };
 
 /// One contour measurement in the image (generic contour mode; skills may fill it too).
@@ -196,6 +201,12 @@ struct ControlRecord {
   std::uint8_t event_count = 0;      ///< skill events this cycle
   std::uint16_t event_code[kMaxSkillEvents] = {};
   double event_value[kMaxSkillEvents] = {};
+  // Safety and timing of this cycle.
+  safety::TripReason trip = safety::TripReason::none;  ///< latched supervisor trip
+  std::uint8_t vision_use = 0;       ///< safety::VisionUse of this cycle
+  double speed_scale = 1.0;          ///< factor on the velocity set-points (vision policy x degradation)
+  std::uint8_t timing_level = 0;     ///< rt::DegradationLevel after the previous cycle
+  std::uint32_t exec_us = 0;         ///< execution time of this cycle up to its logging stage (µs)
 };
 
 /// Telemetry of one vision cycle: the result and the pose it used.
@@ -203,12 +214,42 @@ struct VisionRecord {
   VisionResult result{};
   bool pose_valid = false;
   Vec6 abs_cam = Vec6::Zero();  ///< camera pose at exposure (FK + hand-eye), [x y z αx αy αz]
+  std::uint32_t exec_us = 0;    ///< execution time of the cycle up to its logging stage (µs)
+};
+
+/// What a partition reports besides its records: timing and safety events, for the log.
+enum class EventKind : std::uint8_t {
+  overrun = 0,   ///< a cycle over its cycle budget (duration, budget, stages over theirs)
+  level_change,  ///< the degradation level changed (previous → level, consecutive overruns)
+  safety_trip,   ///< the supervisor tripped (trip: reason, value, limit; describe() it)
+  vision_stale,  ///< the control partition stopped using vision (hold / slow_down): value = VisionUse
+  vision_fresh,  ///< vision usable again after vision_stale
+};
+const char* to_string(EventKind k);
+
+struct PartitionEvent {
+  TimeUs t_us = 0;
+  std::uint8_t partition = 0;        ///< hal::PartitionId: 0 control, 1 vision
+  EventKind kind = EventKind::overrun;
+  std::uint64_t cycle = 0;
+  std::uint32_t duration_us = 0;     ///< overrun: the cycle's execution time
+  std::uint32_t budget_us = 0;       ///< overrun: the cycle budget
+  std::uint32_t stage_overruns = 0;  ///< overrun: bit i = stage i over its budget
+  std::uint8_t worst_stage = 0;      ///< overrun: the stage furthest over its budget
+  std::uint32_t worst_stage_us = 0;
+  rt::DegradationLevel level = rt::DegradationLevel::nominal;     ///< after the event
+  rt::DegradationLevel previous = rt::DegradationLevel::nominal;  ///< level_change
+  std::uint16_t consecutive = 0;     ///< consecutive overruns
+  std::uint8_t value = 0;            ///< vision_stale: safety::VisionUse
+  safety::TripRecord trip{};         ///< safety_trip
 };
 
 /// The supervisor's view of the control partition (latest value).
 struct ControlStatus {
   ControlPhase phase = ControlPhase::starting;
   StopReason reason = StopReason::none;
+  safety::TripReason trip = safety::TripReason::none;  ///< for safety_trip
+  rt::DegradationLevel timing = rt::DegradationLevel::nominal;
   SkillId skill = SkillId::none;   ///< for skill_* reasons: which skill
   std::uint8_t subtask = 0;        ///< active (or last) subtask
   std::uint32_t steps = 0;
@@ -222,6 +263,8 @@ struct Channels {
   rt::LatestMailbox<VisionResult> vision;                    ///< vision → control
   rt::SpscRing<ControlRecord, kControlLogCapacity> control_log;
   rt::SpscRing<VisionRecord, kVisionLogCapacity> vision_log;
+  rt::SpscRing<PartitionEvent, kEventLogCapacity> control_events;  ///< control's timing and safety events
+  rt::SpscRing<PartitionEvent, kEventLogCapacity> vision_events;   ///< vision's timing events
   rt::LatestMailbox<ControlStatus> status;
 };
 

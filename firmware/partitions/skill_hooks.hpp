@@ -146,6 +146,12 @@ struct SkillHooks {
   bool (*vision_process)(void* state, const VisionContext& ctx, VisionResult& result) = nullptr;
   /// Readable name of an event code (for logs); may be null.
   const char* (*event_name)(std::uint16_t code) = nullptr;
+  /// Control partition, at the entry of a subtask with this skill: the skill's own safety
+  /// limits (e.g. contact required with a lost-contact time, what to do on stale vision).
+  /// `limits` arrives with the configuration's limits of the subtask (SafetySettings); a
+  /// per-subtask entry of the configuration still wins. May be null.
+  void (*safety_limits)(const FirmwareConfig& config, const tff::SubtaskSpec& spec,
+                        safety::TaskLimits& limits) = nullptr;
 };
 
 /// A fixed table from SkillId to hooks. Entries are null until set; none and unknown are never

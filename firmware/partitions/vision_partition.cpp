@@ -8,7 +8,57 @@ namespace visforce::partitions {
 
 VisionPartition::VisionPartition(hal::Hal& hal, Channels& channels, const FirmwareConfig& config,
                                  const SkillRegistry& skills)
-    : grabber_(hal.frame_grabber), ch_(channels), cfg_(config), skills_(skills), robot_(config.robot.signs) {}
+    : grabber_(hal.frame_grabber),
+      own_stage_clock_(hal.clock),
+      stage_clock_(hal.stage_clock != nullptr ? *hal.stage_clock : static_cast<hal::StageClock&>(own_stage_clock_)),
+      ch_(channels),
+      cfg_(config),
+      skills_(skills),
+      robot_(config.robot.signs),
+      degradation_(config.timing.vision) {}
+
+void VisionPartition::stage_end(rt::VisionStage s, std::uint32_t work) {
+  const TimeUs t = stage_clock_.stage_end(hal::PartitionId::vision, static_cast<std::uint8_t>(s), work);
+  monitor_.end_stage(s, t);
+  stamp_ = t;
+}
+
+void VisionPartition::end_cycle(TimeUs now) {
+  const rt::CycleReport r = monitor_.end_cycle(stamp_);
+  last_cycle_ = r;
+  const rt::DegradationEvent d = degradation_.update(r.overrun, r.cycle);
+  PartitionEvent e;
+  e.t_us = now;
+  e.partition = static_cast<std::uint8_t>(hal::PartitionId::vision);
+  e.cycle = r.cycle;
+  e.level = d.level;
+  e.consecutive = d.consecutive_overruns;
+  if (r.overrun) {
+    e.kind = EventKind::overrun;
+    e.duration_us = r.duration_us;
+    e.budget_us = monitor_.budget().cycle_budget_us;
+    e.stage_overruns = r.stage_overruns;
+    e.worst_stage = r.worst_stage;
+    e.worst_stage_us = monitor_.stage(static_cast<std::size_t>(r.worst_stage)).last_us();
+    ch_.vision_events.push(e, now);
+  }
+  if (d.changed) {
+    e.kind = EventKind::level_change;
+    e.previous = d.previous;
+    e.duration_us = e.budget_us = e.stage_overruns = e.worst_stage_us = 0;
+    e.worst_stage = 0;
+    ch_.vision_events.push(e, now);
+  }
+}
+
+void VisionPartition::step(TimeUs now) {
+  if (!monitor_.release(now)) return;  // the previous cycle still runs: a slip, counted
+  stamp_ = stage_clock_.cycle_start(hal::PartitionId::vision, now);
+  cycle_stamp_ = stamp_;
+  monitor_.begin_cycle(stamp_);
+  run_cycle(now);
+  end_cycle(now);
+}
 
 void VisionPartition::process_contour(const VisionContext& ctx, VisionResult& r) {
   vision::ScanConfig sc = cfg_.vision.scan;
@@ -17,7 +67,9 @@ void VisionPartition::process_contour(const VisionContext& ctx, VisionResult& r)
   scan_ = vision::scan_contour(ctx.image, sc);
   r.scan_lines = static_cast<std::uint16_t>(sc.n_lines);
   r.pixels = static_cast<std::uint32_t>(sc.n_lines) * static_cast<std::uint32_t>(ctx.image.width());
+  stage_end(rt::VisionStage::isef_scan, r.scan_lines);
   measure_contour(scan_, cfg_, r.contour);
+  stage_end(rt::VisionStage::fits, 1);
   if (!r.contour.valid) {
     r.status = VisionStatus::scan_failed;
     return;
@@ -25,8 +77,12 @@ void VisionPartition::process_contour(const VisionContext& ctx, VisionResult& r)
   const PoseSample& p = ctx.pose_valid ? ctx.pose : ctx.latest;
   const Pose T_cam_tf = cfg_.camera.T_ee_cam.inverse() * p.T_ee_tf;
   contour_features(*ctx.spec, r.contour, T_cam_tf.linear().transpose(), T_cam_tf.translation(), r);
-  if (!ctx.pose_valid) return;
+  if (!ctx.pose_valid) {
+    stage_end(rt::VisionStage::geometry, 1);
+    return;
+  }
   PathEntry e = offset_contour_entry(r.contour, cfg_, ctx.pose.T_abs_ee, ctx.pose.T_ee_tf, ctx.pose.W_tf);
+  stage_end(rt::VisionStage::geometry, 2);
   if (!e.valid) {
     r.status = VisionStatus::bad_geometry;
     return;
@@ -38,7 +94,7 @@ void VisionPartition::process_contour(const VisionContext& ctx, VisionResult& r)
   r.path = e;
 }
 
-void VisionPartition::step(TimeUs now) {
+void VisionPartition::run_cycle(TimeUs now) {
   ++steps_;
   last_step_us_ = now;
   rt::SpscRing<PoseSample, kPoseRingCapacity>::Message m;
@@ -47,6 +103,18 @@ void VisionPartition::step(TimeUs now) {
   hal::FrameView frame;
   if (grabber_.acquire_newest(frame) != hal::HalStatus::ok) {
     ++idle_;
+    stage_end(rt::VisionStage::grab, 0);
+    return;
+  }
+  // Reduced processing: every second frame (by its sequence) is released unprocessed; at safe
+  // stop every frame is.
+  const bool control_degraded = !history_.empty() && history_.newest().degraded;
+  const bool stopped = degradation_.level() == rt::DegradationLevel::safe_stop;
+  const bool reduced = stopped || !degradation_.run_optional() || control_degraded;
+  if (stopped || (reduced && (frame.sequence & 1u) != 0u)) {
+    ++skipped_;
+    grabber_.release_processed(false);
+    stage_end(rt::VisionStage::grab, 0);
     return;
   }
   VisionContext& ctx = ctx_;
@@ -61,6 +129,7 @@ void VisionPartition::step(TimeUs now) {
   ctx.latest = have_state ? history_.newest() : PoseSample{};
   ctx.pose_valid = have_state && history_.at_time(frame.exposure_us, robot_, ctx.pose);
   if (ctx.pose_valid) ctx.T_abs_cam = ctx.pose.T_abs_ee * cfg_.camera.T_ee_cam;
+  stage_end(rt::VisionStage::grab, 1);
 
   // The active subtask decides what to do with the image.
   VisionMode mode = VisionMode::none;
@@ -99,6 +168,17 @@ void VisionPartition::step(TimeUs now) {
     if (ctx.entered && hooks->vision_enter != nullptr) hooks->vision_enter(hooks->vision_state, ctx);
     r.status = VisionStatus::ok;
     if (!hooks->vision_process(hooks->vision_state, ctx, r)) r.status = VisionStatus::skill_failed;
+    // The hook is one span: its front end takes it all on a real clock; the stages after it
+    // are stamped from what the result reports (a simulated clock charges each for its work).
+    if (r.scan_lines > 0) {
+      stage_end(rt::VisionStage::isef_scan, r.scan_lines);
+      stage_end(rt::VisionStage::fits, 1);
+    } else if (r.pixels > 0) {
+      stage_end(rt::VisionStage::relative_area, r.pixels);
+    }
+    if (r.contour.valid || r.path.valid) stage_end(rt::VisionStage::geometry, r.path.valid ? 2u : 1u);
+    if (r.matched_index >= 0) stage_end(rt::VisionStage::matching, 1);
+    if (r.curvature_valid) stage_end(rt::VisionStage::feedforward, 1);
   }
 
   if (mode != VisionMode::none) {
@@ -107,9 +187,13 @@ void VisionPartition::step(TimeUs now) {
     ch_.vision.write(r, frame.exposure_us);
     ++published_;
   }
-  rec.pose_valid = ctx.pose_valid;
-  if (ctx.pose_valid) rec.abs_cam = xyz_angles_from_pose(ctx.T_abs_cam);
-  ch_.vision_log.push(rec, now);
+  if (!reduced) {
+    rec.pose_valid = ctx.pose_valid;
+    if (ctx.pose_valid) rec.abs_cam = xyz_angles_from_pose(ctx.T_abs_cam);
+    rec.exec_us = rt::clamp_duration_us(stamp_ - cycle_stamp_);
+    ch_.vision_log.push(rec, now);
+    stage_end(rt::VisionStage::logging, 1);
+  }
   grabber_.release_processed(false);
 }
 

@@ -11,6 +11,16 @@
 //
 // A step that finds no new frame publishes nothing (the control partition keeps using the
 // previous result until it goes stale). Static: no allocation, no exceptions.
+//
+// Timing (docs/timing.md): every cycle is measured stage by stage (grab, isef_scan or
+// relative_area, fits, geometry, matching, feedforward, logging) with rt::VisionMonitor against
+// rt::kVisionBudget, stamped by the HAL's StageClock. A skill's vision hook is one span: a
+// real clock charges it to its front-end stage (isef_scan, or relative_area for a skill that
+// scans no lines); the later stages it reports (a fit, a path entry, a match, a curvature) are
+// stamped after it. Reduced processing, while this partition's DegradationPolicy is degraded
+// or the control partition says it is: every second frame is released unprocessed and the
+// optional logging stage is skipped. At safe stop (consecutive overruns) nothing more is
+// published: the control partition's stale-vision policy takes over.
 
 #include <cstdint>
 
@@ -19,6 +29,7 @@
 #include "partitions/pose_history.hpp"
 #include "partitions/skill_hooks.hpp"
 #include "robot/kuka361.hpp"
+#include "rt/stage_monitor.hpp"
 #include "visforce/hal/hal.hpp"
 #include "vision/contour_scanner.hpp"
 
@@ -43,10 +54,23 @@ class VisionPartition {
   const VisionResult& last_result() const { return record_.result; }
   const PoseHistory& history() const { return history_; }
 
+  // Timing, read-only (telemetry).
+  const rt::VisionMonitor& monitor() const { return monitor_; }
+  const rt::DegradationPolicy& degradation() const { return degradation_; }
+  const rt::CycleReport& last_cycle() const { return last_cycle_; }
+  std::uint64_t slips() const { return monitor_.slips(); }
+  /// Frames released unprocessed because processing was reduced (degraded) or stopped.
+  std::uint32_t frames_skipped() const { return skipped_; }
+
  private:
+  void run_cycle(TimeUs now);
   void process_contour(const VisionContext& ctx, VisionResult& r);
+  void stage_end(rt::VisionStage s, std::uint32_t work);
+  void end_cycle(TimeUs now);
 
   hal::FrameGrabber& grabber_;
+  hal::ClockStageClock own_stage_clock_;
+  hal::StageClock& stage_clock_;
   Channels& ch_;
   const FirmwareConfig& cfg_;
   SkillRegistry skills_;
@@ -67,6 +91,13 @@ class VisionPartition {
   std::uint32_t path_count_ = 0;
   double path_s_ = 0.0;
   VisionRecord record_{};
+
+  rt::VisionMonitor monitor_{rt::kVisionBudget};
+  rt::DegradationPolicy degradation_;
+  rt::CycleReport last_cycle_{};
+  TimeUs stamp_ = 0;
+  TimeUs cycle_stamp_ = 0;
+  std::uint32_t skipped_ = 0;
 };
 
 }  // namespace visforce::partitions

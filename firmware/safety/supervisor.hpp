@@ -21,68 +21,13 @@
 
 #include "core/types.hpp"
 #include "robot/kuka361.hpp"
+#include "safety/limits.hpp"
 #include "safety/trip.hpp"
 #include "schunk/driver.hpp"
 #include "visforce/hal/can_port.hpp"
 #include "visforce/hal/hal_status.hpp"
 
 namespace visforce::safety {
-
-/// Hard ceilings, below the SCHUNK FT 450/45's range of ±450 N and ±45 N·m on every axis: a raw
-/// sensor-frame component beyond them trips `sensor_overload` whatever the task says, and no
-/// task limit can be set above them.
-inline constexpr double kForceCeilingN = 400.0;
-inline constexpr double kTorqueCeilingNmm = 40'000.0;
-
-/// What a skill does while its vision result is too old to use.
-enum class VisionStaleAction : std::uint8_t {
-  hold,       ///< speed_scale 0: the task stands still (force control continues)
-  slow_down,  ///< speed_scale = VisionPolicy::slow_scale
-  stop,       ///< trip vision_stale
-};
-
-const char* to_string(VisionStaleAction a);
-
-struct VisionPolicy {
-  bool required = false;         ///< the subtask uses vision
-  TimeUs max_age_us = 200'000;   ///< older results are not used (the controller's feature limit)
-  VisionStaleAction action = VisionStaleAction::hold;
-  double slow_scale = 0.25;      ///< speed factor for slow_down, in (0, 1]
-  TimeUs stop_age_us = 2'000'000;  ///< hold/slow_down that lasts this long trips too (0: never)
-};
-
-struct ContactPolicy {
-  bool required = false;            ///< the subtask must keep contact (e.g. contour following)
-  double min_force_n = 2.0;         ///< |F_tf| below this is no contact
-  TimeUs lost_after_us = 200'000;   ///< no contact for longer than this trips contact_lost
-};
-
-/// Limits of the current task (subtask or skill). Force and torque are clamped by the ceilings.
-struct TaskLimits {
-  double max_force_n = 150.0;          ///< |F| of W_tf (N)
-  double max_torque_nmm = 15'000.0;    ///< |M| of W_tf (N·mm)
-  double max_linear_speed_mm_s = 100.0;  ///< |v| of V_tf_cmd
-  double max_angular_speed_rad_s = 0.5;  ///< |ω| of V_tf_cmd
-  VisionPolicy vision{};
-  ContactPolicy contact{};
-};
-
-struct SupervisorConfig {
-  robot::JointLimits joints = robot::kuka361_default_limits();
-  /// A joint this far beyond its range trips; inside the margin it trips only when the command
-  /// drives it further out. Below hal/kuka361's kLimitMarginRad = 0.05 rad, so the supervisor's
-  /// controlled stop comes before the drive layer's own.
-  double joint_margin_rad = 0.02;
-  /// Measured joint velocities may exceed qdot_max by this factor (encoder differentiation).
-  double measured_velocity_factor = 1.25;
-  /// The F/T sample is read once per 10 ms cycle and is about one cycle old; 25 ms rides through
-  /// one lost reply (≈ 20 ms) and trips on the second in a row.
-  TimeUs max_ft_age_us = 25'000;
-  double force_ceiling_n = kForceCeilingN;       ///< may be lowered, never raised
-  double torque_ceiling_nmm = kTorqueCeilingNmm; ///< may be lowered, never raised
-  double linear_speed_ceiling_mm_s = 250.0;      ///< task speed limits are clamped to these
-  double angular_speed_ceiling_rad_s = 1.0;
-};
 
 /// Vision result of the cycle as the control partition sees it.
 struct VisionInput {

@@ -1,64 +1,101 @@
 #pragma once
-// The execution times the lockstep scheduler charges to the partitions (docs/emulator.md,
-// "Execution-time model"). Lockstep runs as fast as the host allows, so the host's own step
-// times mean nothing for the firmware's timing; instead each step is charged a simulated time
-// from this table, which is deterministic and is what summary.json reports as
-// timing.{control,vision}.{max_us,mean_us}. The host's measured step times go to
-// host_timing.json. `extra_us` lets a test inject execution time into a stage.
+// The execution times the lockstep scheduler charges to the partitions, stage by stage
+// (docs/emulator.md, "Execution-time model"; docs/timing.md). Lockstep runs as fast as the host
+// allows, so the host's own step times mean nothing for the firmware's timing; instead the
+// emulator's StageClock (emu_hal.hpp) answers every stage end a partition reports with the
+// simulated time the stage costs here, plus any time the scenario injects into it
+// (`timing.inject.<partition>.<stage>_us`). The partitions' stage monitors (firmware/rt/
+// stage_monitor.hpp) measure those times like real ones: overruns, degradation and the
+// timing_overrun stop all run on them, deterministically. The host's measured step times go to
+// host_timing.json.
 //
-// The figures are nominal budgets for the production board (Cortex-M7 at 400 MHz with the
-// double-precision FPU), from the instruction counts of the host build under callgrind rounded
-// up generously; the vision side is scaled so that the contour-following step lands in the
-// 10-15 ms the book's C40 needed (Appendix D). They are a model, not a measurement of a board.
+// The figures are the production board's estimates of docs/timing.md (Cortex-M7 instruction
+// counts × 1.5 cycles per instruction at 400 MHz) rounded up to about twice that: below the
+// stage budgets of rt::kControlBudget / rt::kVisionBudget, as a board within its budgets would
+// be. They are a model, not a measurement of a board.
 
 #include <cstdint>
+#include <limits>
 
-#include "partitions/messages.hpp"
+#include "core/types.hpp"
+#include "rt/stage_monitor.hpp"
 
 namespace visforce::emu {
 
+/// Control stages (work as the control partition reports it: 0 = nothing done).
 struct ControlCostTable {
-  std::uint32_t encoders_us = 15;
-  std::uint32_t force_sensor_us = 40;     ///< SCHUNK driver cycle (CAN frames in and out)
-  std::uint32_t force_processing_us = 30; ///< bias, gravity, Butterworth, (A.15)
-  std::uint32_t kinematics_us = 45;       ///< FK and Jacobians
-  std::uint32_t program_us = 60;          ///< mailbox, sequencer, hybrid controller
-  std::uint32_t skill_us = 60;            ///< a skill's control hooks
-  std::uint32_t joint_solve_us = 90;      ///< (A.9), DLS on the 6×6 Jacobian
-  std::uint32_t drives_us = 15;           ///< drive sequencing and the DAC write
-  std::uint32_t publish_us = 25;          ///< pose sample, telemetry, status
-  std::uint32_t extra_us = 0;
+  std::uint32_t kinematics_us = 30;          ///< encoders, FK and Jacobians
+  std::uint32_t force_acquisition_us = 25;   ///< SCHUNK driver cycle and force pipeline
+  std::uint32_t program_us = 15;             ///< mailbox, sequencer, hybrid controller (work 1)
+  std::uint32_t skill_us = 10;               ///< a skill's control hooks besides (work 2)
+  std::uint32_t safety_us = 10;              ///< SafetySupervisor::check
+  std::uint32_t joint_solve_us = 110;        ///< outputs, work bit 0: relation, (A.9), DLS solve
+  std::uint32_t drives_us = 20;              ///< outputs, work bit 1: drive step, DAC frames
+  std::uint32_t logging_us = 10;             ///< pose sample, telemetry record, status
 };
 
+/// Vision stages.
 struct VisionCostTable {
-  std::uint32_t acquire_us = 100;       ///< frame hand-over, pose history, interpolation
-  std::uint32_t per_scan_line_us = 900; ///< ISEF over one scan line and its edge search
-  std::uint32_t per_pixel_ns = 60;      ///< plus the pixels the processing touched
-  std::uint32_t geometry_us = 400;      ///< TLS fit, (6.10)-(6.14)
-  std::uint32_t skill_us = 3000;        ///< a skill's own processing (matching, curvature, ...)
-  std::uint32_t publish_us = 50;
-  std::uint32_t extra_us = 0;
+  std::uint32_t grab_us = 150;            ///< frame hand-over and pose at exposure (work 1; 30 µs idle)
+  std::uint32_t idle_us = 30;             ///< grab without a frame to process (work 0)
+  std::uint32_t per_scan_line_us = 40;    ///< isef_scan: ISEF over one line and its edge search (work = lines)
+  std::uint32_t per_kilopixel_us = 60;    ///< relative_area: per 1000 pixels (work = pixels)
+  std::uint32_t fits_us = 15;             ///< TLS tangent, corner check
+  std::uint32_t geometry_us = 20;         ///< (6.10)-(6.14), path log append (work 2)
+  std::uint32_t matching_us = 40;         ///< nearest logged entry
+  std::uint32_t feedforward_us = 10;      ///< curvature and feedforward
+  std::uint32_t logging_us = 20;          ///< publish and log record
 };
 
-/// The charged time of one control step, from what its record says it did.
-inline std::uint32_t control_cost_us(const ControlCostTable& t, const partitions::ControlRecord& r) {
-  std::uint32_t us = t.encoders_us + t.force_sensor_us + t.force_processing_us + t.kinematics_us + t.drives_us +
-                     t.publish_us + t.extra_us;
-  if (r.phase == partitions::ControlPhase::running) {
-    us += t.program_us + t.joint_solve_us;
-    if (r.skill != partitions::SkillId::none) us += t.skill_us;
+inline std::uint32_t control_stage_cost_us(const ControlCostTable& t, rt::ControlStage s, std::uint32_t work) {
+  if (work == 0) return 0;
+  switch (s) {
+    case rt::ControlStage::kinematics: return t.kinematics_us;
+    case rt::ControlStage::force_acquisition: return t.force_acquisition_us;
+    case rt::ControlStage::hybrid_controller: return t.program_us + (work >= 2 ? t.skill_us : 0u);
+    case rt::ControlStage::safety: return t.safety_us;
+    case rt::ControlStage::outputs: return ((work & 1u) ? t.joint_solve_us : 0u) + ((work & 2u) ? t.drives_us : 0u);
+    case rt::ControlStage::logging: return t.logging_us;
+    case rt::ControlStage::count: break;
   }
-  return us;
+  return 0;
 }
 
-/// The charged time of one vision step that processed a frame.
-inline std::uint32_t vision_cost_us(const VisionCostTable& t, const partitions::VisionResult& r) {
-  std::uint32_t us = t.acquire_us + t.publish_us + t.extra_us;
-  if (r.mode == partitions::VisionMode::none) return us;
-  us += t.per_scan_line_us * r.scan_lines + static_cast<std::uint32_t>((static_cast<std::uint64_t>(t.per_pixel_ns) * r.pixels) / 1000u);
-  us += t.geometry_us;
-  if (r.mode == partitions::VisionMode::skill) us += t.skill_us;
-  return us;
+inline std::uint32_t vision_stage_cost_us(const VisionCostTable& t, rt::VisionStage s, std::uint32_t work) {
+  switch (s) {
+    case rt::VisionStage::grab: return work == 0 ? t.idle_us : t.grab_us;
+    case rt::VisionStage::isef_scan: return t.per_scan_line_us * work;
+    case rt::VisionStage::relative_area:
+      return static_cast<std::uint32_t>((static_cast<std::uint64_t>(t.per_kilopixel_us) * work) / 1000u);
+    case rt::VisionStage::fits: return work ? t.fits_us : 0u;
+    case rt::VisionStage::geometry: return work ? t.geometry_us : 0u;
+    case rt::VisionStage::matching: return work ? t.matching_us : 0u;
+    case rt::VisionStage::feedforward: return work ? t.feedforward_us : 0u;
+    case rt::VisionStage::logging: return work ? t.logging_us : 0u;
+    case rt::VisionStage::count: break;
+  }
+  return 0;
 }
+
+/// Extra execution time per stage (scenario keys `timing.inject.control.<stage>_us`,
+/// `timing.inject.vision.<stage>_us`, the window `timing.inject.from_s` / `to_s`): charged
+/// once per cycle, at the stage's first stamp, to cycles that start inside [from, to).
+struct TimingInjection {
+  std::uint32_t control_us[rt::kControlBudget.kStages] = {};
+  std::uint32_t vision_us[rt::kVisionBudget.kStages] = {};
+  TimeUs from_us = 0;
+  TimeUs to_us = std::numeric_limits<TimeUs>::max();
+
+  bool any() const {
+    for (std::uint32_t v : control_us) {
+      if (v != 0) return true;
+    }
+    for (std::uint32_t v : vision_us) {
+      if (v != 0) return true;
+    }
+    return false;
+  }
+  bool active(TimeUs cycle_start_us) const { return cycle_start_us >= from_us && cycle_start_us < to_us; }
+};
 
 }  // namespace visforce::emu

@@ -13,6 +13,39 @@ TimeUs EmuClock::now_us() const {
   return sim_.load(std::memory_order_acquire);
 }
 
+TimeUs EmuStageClock::cycle_start(hal::PartitionId p, TimeUs now_us) {
+  Cycle& c = cycles_[static_cast<int>(p)];
+  c.start = simulated_ ? now_us : clock_.now_us();
+  c.charged = 0;
+  c.injected_mask = 0;
+  c.inject = inject.active(now_us);
+  return c.start;
+}
+
+TimeUs EmuStageClock::stage_end(hal::PartitionId p, std::uint8_t stage, std::uint32_t work) {
+  Cycle& c = cycles_[static_cast<int>(p)];
+  const bool control = p == hal::PartitionId::control;
+  TimeUs extra = 0;
+  const std::size_t n = control ? rt::kControlBudget.kStages : rt::kVisionBudget.kStages;
+  if (c.inject && stage < n && (c.injected_mask & (1u << stage)) == 0u) {
+    c.injected_mask |= 1u << stage;
+    extra = control ? inject.control_us[stage] : inject.vision_us[stage];
+    c.injected_total += extra;
+  }
+  if (!simulated_) {
+    // Real time: spend the injected time here (the stage really takes longer).
+    const TimeUs until = clock_.now_us() + extra;
+    while (extra > 0 && clock_.now_us() < until) {
+    }
+    return clock_.now_us();
+  }
+  const std::uint32_t cost = control
+                                 ? control_stage_cost_us(control_costs, static_cast<rt::ControlStage>(stage), work)
+                                 : vision_stage_cost_us(vision_costs, static_cast<rt::VisionStage>(stage), work);
+  c.charged += static_cast<TimeUs>(cost) + extra;
+  return c.start + c.charged;
+}
+
 hal::HalStatus EmuEncoders::read(hal::EncoderSample& out) {
   const rt::ReadInfo info = box_.fetch(0, INT64_MAX);
   if (info.status == rt::ReadStatus::no_data) return hal::HalStatus::not_ready;
@@ -111,7 +144,7 @@ EmuDevices::EmuDevices(const Scenario& s, World& world)
       node_(sensor_port_),
       noise_(noise_profile(s), s.runner.seed * 0x9E3779B97F4A7C15ull + 3ull),
       noisy_(s.sensor.noise != "none"),
-      hal_{clock_, port_, analog_, encoders_, io_, *frames_, watchdog_} {
+      hal_{clock_, port_, analog_, encoders_, io_, *frames_, watchdog_, &stage_clock_} {
   bus_.set_tap([this](const hal::CanFrame& f, const hal::posix::InProcessCanBus::Node&) {
     if (f.is_error()) ++error_frames_;
     if (can_log_) can_log_(f, f.timestamp_us);

@@ -26,6 +26,7 @@
 
 #include "hal/posix/inproc_can_bus.hpp"
 #include "rt/latest_mailbox.hpp"
+#include "runner/cost_model.hpp"
 #include "runner/scenario.hpp"
 #include "runner/world.hpp"
 #include "sensors/ft_noise.hpp"
@@ -52,6 +53,43 @@ class EmuClock final : public hal::Clock {
   std::atomic<TimeUs> sim_{0};
   std::atomic<bool> wall_{false};
   TimeUs wall_start_ = 0;
+};
+
+/// The partitions' stage stamps (hal/stage_clock.hpp).
+///
+/// Lockstep (simulated): a cycle starts at the partition's step time; every stage end adds the
+/// stage's charged time (cost_model.hpp) and, for cycles inside the injection window, the
+/// injected time of that stage (once per cycle). Deterministic; a partition's cycle may so run
+/// past its next release (a slip, as on the board).
+/// Real time: stamps from the clock; injected time is spent busy-waiting at the stage's end.
+class EmuStageClock final : public hal::StageClock {
+ public:
+  explicit EmuStageClock(const hal::Clock& clock) : clock_(clock) {}
+
+  void set_simulated(bool simulated) { simulated_ = simulated; }
+  ControlCostTable control_costs{};
+  VisionCostTable vision_costs{};
+  TimingInjection inject{};
+
+  TimeUs cycle_start(hal::PartitionId p, TimeUs now_us) override;
+  TimeUs stage_end(hal::PartitionId p, std::uint8_t stage, std::uint32_t work) override;
+
+  /// Charged time of the current (or last) cycle of `p` so far (µs).
+  TimeUs charged_us(hal::PartitionId p) const { return cycles_[static_cast<int>(p)].charged; }
+  /// Total injected time (µs) per partition.
+  TimeUs injected_us(hal::PartitionId p) const { return cycles_[static_cast<int>(p)].injected_total; }
+
+ private:
+  struct Cycle {
+    TimeUs start = 0;
+    TimeUs charged = 0;
+    std::uint32_t injected_mask = 0;
+    bool inject = false;
+    TimeUs injected_total = 0;
+  };
+  const hal::Clock& clock_;
+  bool simulated_ = true;
+  Cycle cycles_[2];
 };
 
 class EmuEncoders final : public hal::EncoderIn {
@@ -133,6 +171,7 @@ class EmuDevices {
 
   hal::Hal& hal() { return hal_; }
   EmuClock& clock() { return clock_; }
+  EmuStageClock& stage_clock() { return stage_clock_; }
   EmuFrameBuffers& frames() { return *frames_; }
   hal::posix::InProcessCanBus& bus() { return bus_; }
   SchunkNode& sensor_node() { return node_; }
@@ -157,6 +196,7 @@ class EmuDevices {
   const Scenario& s_;
   World& world_;
   EmuClock clock_;
+  EmuStageClock stage_clock_{clock_};
   EmuEncoders encoders_;
   EmuAnalogOut analog_;
   EmuDigitalIo io_;

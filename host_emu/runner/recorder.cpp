@@ -4,7 +4,9 @@
 #include <charconv>
 #include <cmath>
 
+#include "safety/supervisor.hpp"
 #include "tff/task_spec.hpp"
+#include "tff/text.hpp"
 
 namespace visforce::emu {
 
@@ -77,8 +79,9 @@ Recorder::Recorder(const std::string& dir, const Scenario& s, const FirmwareSetu
       path_(dir + "/path.csv"),
       world_(dir + "/world.csv"),
       can_(dir + "/can.log"),
+      events_(dir + "/events.log"),
       candump_(can_, "vcan0") {
-  if (!control_ || !vision_ || !path_ || !world_ || !can_) {
+  if (!control_ || !vision_ || !path_ || !world_ || !can_ || !events_) {
     throw ScenarioError("cannot write the outputs into '" + dir + "'");
   }
   control_dt_s_ = 1.0 / f.config.control.rate_hz;
@@ -107,11 +110,7 @@ Recorder::Recorder(const std::string& dir, const Scenario& s, const FirmwareSetu
 void Recorder::on_control(const ControlRecord& r) {
   ++stats_.control_records;
   stats_.last_control = r;
-  const std::uint32_t cost = control_cost_us(control_costs, r);
-  if (!measured_) {
-    stats_.control_cost_us.add(cost);
-    if (cost > control_budget_us_) ++stats_.control_over_budget;
-  }
+  const std::uint32_t cost = r.exec_us;  // up to the logging stage, as the partition measured it
   const bool main = r.phase == partitions::ControlPhase::running && r.subtask == f_.main_subtask;
   // The corrected tool pose (6.15), (6.16) in its vector form: the tool centre deflects along
   // the contact force on the robot by the tool compliance.
@@ -189,11 +188,7 @@ void Recorder::on_control(const ControlRecord& r) {
 void Recorder::on_vision(const VisionRecord& rec) {
   const VisionResult& r = rec.result;
   ++stats_.vision_records;
-  const std::uint32_t cost = vision_cost_us(vision_costs, r);
-  if (!measured_) {
-    stats_.vision_cost_us.add(cost);
-    if (cost > vision_budget_us_) ++stats_.vision_over_budget;
-  }
+  const std::uint32_t cost = rec.exec_us;
   if (r.mode != partitions::VisionMode::none) ++stats_.vision_results;
   if (r.status == partitions::VisionStatus::scan_failed) ++stats_.scan_failures;
   if (r.status == partitions::VisionStatus::no_pose) ++stats_.no_pose;
@@ -313,6 +308,73 @@ void Recorder::drain() {
     rt::SpscRing<CanLogRecord, kCanLogCapacity>::Message m;
     while (can_ring_.pop(m)) candump_.write(m.value.frame, m.stamp);
   }
+  {
+    rt::SpscRing<partitions::PartitionEvent, partitions::kEventLogCapacity>::Message m;
+    while (ch_.control_events.pop(m)) on_event(m.value);
+    while (ch_.vision_events.pop(m)) on_event(m.value);
+  }
+}
+
+void Recorder::on_event(const partitions::PartitionEvent& e) {
+  using partitions::EventKind;
+  const bool control = e.partition == 0;
+  EventCounts& c = control ? stats_.control_events : stats_.vision_events;
+  std::string& l = line_;
+  l.clear();
+  time_s(l, e.t_us);
+  l += control ? " control " : " vision ";
+  l += partitions::to_string(e.kind);
+  l += " cycle ";
+  num(l, static_cast<std::int64_t>(e.cycle));
+  switch (e.kind) {
+    case EventKind::overrun: {
+      ++c.overruns;
+      l += ": ";
+      num(l, static_cast<std::int64_t>(e.duration_us));
+      l += " us > cycle budget ";
+      num(l, static_cast<std::int64_t>(e.budget_us));
+      l += " us; worst stage ";
+      l += control ? rt::to_string(static_cast<rt::ControlStage>(e.worst_stage))
+                   : rt::to_string(static_cast<rt::VisionStage>(e.worst_stage));
+      l += ' ';
+      num(l, static_cast<std::int64_t>(e.worst_stage_us));
+      l += " us; consecutive ";
+      num(l, static_cast<std::int64_t>(e.consecutive));
+      l += ", level ";
+      l += rt::to_string(e.level);
+      break;
+    }
+    case EventKind::level_change:
+      ++c.level_changes;
+      if (e.level == rt::DegradationLevel::degraded && c.degraded_at_s < 0.0) c.degraded_at_s = static_cast<double>(e.t_us) * 1e-6;
+      if (e.level == rt::DegradationLevel::safe_stop && c.safe_stop_at_s < 0.0) c.safe_stop_at_s = static_cast<double>(e.t_us) * 1e-6;
+      l += ": ";
+      l += rt::to_string(e.previous);
+      l += " -> ";
+      l += rt::to_string(e.level);
+      l += " after ";
+      num(l, static_cast<std::int64_t>(e.consecutive));
+      l += " consecutive overruns";
+      break;
+    case EventKind::safety_trip: {
+      ++stats_.trips;
+      tff::FixedText<256> text;
+      safety::describe(e.trip, text);
+      l += ": ";
+      l += text.c_str();
+      if (stats_.trip_description.empty()) stats_.trip_description = text.c_str();
+      break;
+    }
+    case EventKind::vision_stale:
+      ++stats_.vision_stale_events;
+      l += ": vision not used (";
+      l += safety::to_string(static_cast<safety::VisionUse>(e.value));
+      l += ")";
+      break;
+    case EventKind::vision_fresh: l += ": vision used again"; break;
+  }
+  l += '\n';
+  events_ << l;
 }
 
 void Recorder::match_paths() {
@@ -354,12 +416,14 @@ void Recorder::match_paths() {
 void Recorder::finish() {
   drain();
   match_paths();
-  stats_.dropped = ch_.control_log.dropped() + ch_.vision_log.dropped() + world_ring_.dropped() + can_ring_.dropped();
+  stats_.dropped = ch_.control_log.dropped() + ch_.vision_log.dropped() + world_ring_.dropped() + can_ring_.dropped() +
+                   ch_.control_events.dropped() + ch_.vision_events.dropped();
   control_.flush();
   vision_.flush();
   path_.flush();
   world_.flush();
   can_.flush();
+  events_.flush();
 }
 
 }  // namespace visforce::emu

@@ -1,7 +1,8 @@
 #pragma once
 // The low-priority writer (docs/emulator.md, "Outputs"): drains the partitions' telemetry rings
 // (ControlRecord, VisionRecord), the world's truth ring and the CAN tap's ring into
-// control.csv, vision.csv, path.csv, world.csv and can.log, and accumulates what summary.json
+// control.csv, vision.csv, path.csv, world.csv and can.log, the partitions' timing and safety
+// events into events.log, and accumulates what summary.json
 // reports. The partitions only ever push into the rings; a full ring drops and counts, and the
 // drops appear in the summary as log.records_dropped.
 
@@ -13,7 +14,6 @@
 #include "hal/posix/candump.hpp"
 #include "partitions/messages.hpp"
 #include "rt/spsc_ring.hpp"
-#include "runner/cost_model.hpp"
 #include "runner/firmware_setup.hpp"
 #include "runner/scenario.hpp"
 #include "runner/world.hpp"
@@ -57,11 +57,17 @@ struct SeriesStats {
   double mean() const { return n ? sum / static_cast<double>(n) : 0.0; }
 };
 
+/// Timing events of one partition (events.log).
+struct EventCounts {
+  std::uint64_t overruns = 0;
+  std::uint64_t level_changes = 0;
+  double degraded_at_s = -1.0;   ///< first change to degraded (-1: never)
+  double safe_stop_at_s = -1.0;  ///< first change to safe_stop (-1: never)
+};
+
 struct RunStats {
   // control
   std::uint64_t control_records = 0;
-  SeriesStats control_cost_us;
-  std::uint64_t control_over_budget = 0;
   // main subtask, measured (the firmware's filtered force in tf)
   std::uint64_t main_samples = 0;
   double force_sum = 0.0, force_err2 = 0.0, force_max_abs_err = 0.0, force_min = 0.0, force_max = 0.0;
@@ -70,8 +76,6 @@ struct RunStats {
   double main_start_s = -1.0, main_end_s = -1.0;
   // vision
   std::uint64_t vision_records = 0, vision_results = 0, scan_failures = 0, no_pose = 0;
-  SeriesStats vision_cost_us;
-  std::uint64_t vision_over_budget = 0;
   std::uint64_t path_entries = 0;
   // truth, main subtask
   double truth_contact_lost_s = 0.0, truth_max_normal_force = 0.0;
@@ -80,6 +84,11 @@ struct RunStats {
   // path matching (logged path vs corrected tool path, Fig. 6.10 bottom)
   std::uint64_t match_samples = 0;
   double match_max = 0.0, match_rms = 0.0;
+  // timing and safety events
+  EventCounts control_events, vision_events;
+  std::uint64_t trips = 0;
+  std::uint64_t vision_stale_events = 0;
+  std::string trip_description;  ///< describe() of the first trip
   // drops
   std::uint64_t dropped = 0;
   partitions::ControlRecord last_control{};
@@ -98,21 +107,12 @@ class Recorder {
   void finish();
 
   const RunStats& stats() const { return stats_; }
-  /// Budgets above which a charged or measured step counts as a deadline miss.
-  void set_budgets(double control_period_us, double vision_period_us) {
-    control_budget_us_ = control_period_us;
-    vision_budget_us_ = vision_period_us;
-  }
-  /// Real time: the measured step times replace the charged ones in the statistics.
-  void set_measured_timing(bool measured) { measured_ = measured; }
-
-  ControlCostTable control_costs{};
-  VisionCostTable vision_costs{};
 
  private:
   void on_control(const partitions::ControlRecord& r);
   void on_vision(const partitions::VisionRecord& r);
   void on_world(const WorldRecord& r);
+  void on_event(const partitions::PartitionEvent& e);
   void match_paths();
 
   const Scenario& s_;
@@ -120,11 +120,9 @@ class Recorder {
   partitions::Channels& ch_;
   rt::SpscRing<WorldRecord, kWorldLogCapacity> world_ring_;
   rt::SpscRing<CanLogRecord, kCanLogCapacity> can_ring_;
-  std::ofstream control_, vision_, path_, world_, can_;
+  std::ofstream control_, vision_, path_, world_, can_, events_;
   hal::posix::CandumpWriter candump_;
   RunStats stats_{};
-  double control_budget_us_ = 10000.0, vision_budget_us_ = 40000.0;
-  bool measured_ = false;
   double control_dt_s_ = 0.01;
   std::vector<TimeUs> main_times_;                 // control ticks in the main subtask
   std::vector<Vec2> tool_corrected_;               // (6.15)/(6.16) estimates in the main subtask

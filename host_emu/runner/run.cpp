@@ -11,6 +11,7 @@
 #include <fstream>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "hal/posix/periodic.hpp"
 #include "hal/posix/posix_clock.hpp"
@@ -22,6 +23,8 @@
 #include "runner/skill_settings.hpp"
 #include "runner/start_pose.hpp"
 #include "runner/world.hpp"
+#include "safety/supervisor.hpp"
+#include "tff/text.hpp"
 
 #ifndef VISFORCE_SCRIPTS_DIR
 #define VISFORCE_SCRIPTS_DIR "tools/scripts"
@@ -41,7 +44,61 @@ struct HostTiming {
   SeriesStats control_us, vision_us;
   std::uint64_t control_misses = 0, vision_misses = 0;
   std::uint64_t control_missed_releases = 0, vision_missed_releases = 0;
+  // Real time: activation lateness (woke − release, µs) of every activation, kept in buffers
+  // reserved before the threads start (no allocation while they run).
+  std::vector<TimeUs> control_lateness, vision_lateness;
 };
+
+// p50 / p99 / max of a sample (nearest rank); zeros for none.
+nlohmann::ordered_json lateness_json(std::vector<TimeUs> v) {
+  if (v.empty()) return {{"samples", 0}, {"p50", 0}, {"p99", 0}, {"max", 0}};
+  std::sort(v.begin(), v.end());
+  auto rank = [&](double p) {
+    const auto k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())));
+    return v[std::min(v.size() - 1, k > 0 ? k - 1 : 0)];
+  };
+  return {{"samples", v.size()}, {"p50", rank(0.50)}, {"p99", rank(0.99)}, {"max", v.back()}};
+}
+
+// Per-stage statistics of a partition's monitor (timing.<partition>.stages).
+template <class Stage>
+nlohmann::ordered_json stage_json(const rt::PartitionMonitor<Stage>& m) {
+  nlohmann::ordered_json j;
+  for (std::size_t i = 0; i < m.kStages; ++i) {
+    const rt::StageStats& st = m.stage(i);
+    j[m.budget().stages[i].name] = {{"budget_us", m.budget().stages[i].budget_us},
+                                    {"count", st.count()},
+                                    {"min_us", st.min_us()},
+                                    {"max_us", st.max_us()},
+                                    {"mean_us", st.mean_us()},
+                                    {"rms_us", st.rms_us()},
+                                    {"overruns", st.overruns()}};
+  }
+  return j;
+}
+
+// The scenario's injected stage times and the command line's extras, by stage index.
+TimingInjection injection_from(const Scenario& s, const RunOptions& opt) {
+  TimingInjection inj;
+  auto index_of = [](const auto& budget, const std::string& name) -> std::size_t {
+    for (std::size_t i = 0; i < budget.kStages; ++i) {
+      if (name == budget.stages[i].name) return i;
+    }
+    throw ScenarioError("timing.inject: no stage '" + name + "'");
+  };
+  for (const auto& [name, us] : s.timing.control_us) {
+    inj.control_us[index_of(rt::kControlBudget, name)] = static_cast<std::uint32_t>(std::llround(us));
+  }
+  for (const auto& [name, us] : s.timing.vision_us) {
+    inj.vision_us[index_of(rt::kVisionBudget, name)] = static_cast<std::uint32_t>(std::llround(us));
+  }
+  // --extra-control-us / --extra-vision-us: stages every cycle runs.
+  inj.control_us[static_cast<std::size_t>(rt::ControlStage::outputs)] += opt.control_extra_us;
+  inj.vision_us[static_cast<std::size_t>(rt::VisionStage::grab)] += opt.vision_extra_us;
+  inj.from_us = static_cast<TimeUs>(std::llround(s.timing.from_s * 1e6));
+  if (std::isfinite(s.timing.to_s)) inj.to_us = static_cast<TimeUs>(std::llround(s.timing.to_s * 1e6));
+  return inj;
+}
 
 // The depth of the work plane on the camera's optical axis at the start (what the firmware is
 // told when the calibration gives no contour depth: the working distance measured at set-up).
@@ -82,8 +139,8 @@ class Emulation {
     control_ = std::make_unique<partitions::ControlPartition>(dev_->hal(), *ch_, setup_.config, setup_.devices);
     vision_ = std::make_unique<partitions::VisionPartition>(dev_->hal(), *ch_, setup_.config);
     rec_ = std::make_unique<Recorder>(opt.out_dir, s, setup_, *ch_);
-    rec_->control_costs.extra_us = opt.control_extra_us;
-    rec_->vision_costs.extra_us = opt.vision_extra_us;
+    dev_->stage_clock().inject = injection_from(s, opt);
+    dev_->stage_clock().set_simulated(!opt.realtime);
     control_period_us_ = static_cast<TimeUs>(std::llround(1e6 / setup_.config.control.rate_hz));
     vision_period_s_ = 1.0 / setup_.config.vision.rate_hz;
     const double frame_period_s = 1.0 / world_->camera().frame_rate_hz;
@@ -94,7 +151,6 @@ class Emulation {
     frame_period_s_ = frame_period_s;
     field_half_us_ = static_cast<TimeUs>(std::llround(0.5 * world_->camera().field_interval_s * 1e6));
     camera_offset_us_ = s.camera.interlace ? field_half_us_ : 0;
-    rec_->set_budgets(static_cast<double>(control_period_us_), vision_period_s_ * 1e6);
     dev_->set_can_log([this](const hal::CanFrame& f, TimeUs t) { rec_->can_ring().push(CanLogRecord{f}, t); });
   }
 
@@ -237,9 +293,12 @@ class Emulation {
       }
       if (next_control <= t) {
         const auto h0 = Clock::now();
+        const std::uint64_t cycles = control_->monitor().cycles();
         control_->step(t);
         host_.control_us.add(seconds_since(h0) * 1e6);
-        apply_at = t + control_cost_us(rec_->control_costs, control_->last_record());
+        // The references reach the servos when the cycle's charged execution ends (a slipped
+        // release ran nothing and sends nothing new).
+        if (control_->monitor().cycles() != cycles) apply_at = t + control_->last_cycle().duration_us;
         next_control += control_period_us_;
         push_world_record(t);
         rec_->drain();
@@ -257,7 +316,6 @@ class Emulation {
 
   void run_realtime() {
     dev_->enable_can_locking();
-    rec_->set_measured_timing(true);
     const TimeUs start = hal::posix::monotonic_now_us();
     dev_->clock().use_wall_clock(start);
     const TimeUs end_limit = static_cast<TimeUs>(std::llround(s_.runner.duration_s * 1e6));
@@ -268,6 +326,8 @@ class Emulation {
     const double control_period = static_cast<double>(control_period_us_);
     const double vision_period = vision_period_s_ * 1e6;
     const bool camera = world_->has_camera();
+    host_.control_lateness.reserve(static_cast<std::size_t>(s_.runner.duration_s * 1e6 / control_period) + 16);
+    host_.vision_lateness.reserve(static_cast<std::size_t>(s_.runner.duration_s * 1e6 / vision_period) + 16);
 
     // The world at 1 kHz: physics, devices, CAN, camera.
     CameraState cam;
@@ -301,6 +361,9 @@ class Emulation {
       control_->step(dev_->clock().now_us());
       const double us = seconds_since(h0) * 1e6;
       std::lock_guard<std::mutex> g(stats_mutex);
+      if (host_.control_lateness.size() < host_.control_lateness.capacity()) {
+        host_.control_lateness.push_back(a.woke_us - a.release_us);
+      }
       control_measured.add(us);
       if (us > control_period || a.missed > 0) ++control_over;
     };
@@ -314,6 +377,9 @@ class Emulation {
       vision_->step(dev_->clock().now_us());
       const double us = seconds_since(h0) * 1e6;
       std::lock_guard<std::mutex> g(stats_mutex);
+      if (host_.vision_lateness.size() < host_.vision_lateness.capacity()) {
+        host_.vision_lateness.push_back(a.woke_us - a.release_us);
+      }
       vision_measured.add(us);
       if (us > vision_period || a.missed > 0) ++vision_over;
     };
@@ -373,6 +439,83 @@ class Emulation {
     write_json(opt_.out_dir + "/host_timing.json", j);
   }
 
+  // timing.control / timing.vision: the partitions' own monitors (lockstep: the charged and
+  // injected stage times of cost_model.hpp; real time: measured), the degradation, and in real
+  // time the activation lateness.
+  nlohmann::ordered_json timing_json() const {
+    const RunStats& st = rec_->stats();
+    const bool rt_mode = opt_.realtime;
+    nlohmann::ordered_json timing;
+    timing["model"] = rt_mode ? "measured on the host (stage times from the monotonic clock)"
+                              : "lockstep: charged stage times (cost_model.hpp) plus injected ones";
+    const rt::ControlMonitor& cm = control_->monitor();
+    const rt::VisionMonitor& vm = vision_->monitor();
+    const hal::PartitionId pc = hal::PartitionId::control, pv = hal::PartitionId::vision;
+    nlohmann::ordered_json c = {{"period_us", control_period_us_},
+                                {"cycle_budget_us", cm.budget().cycle_budget_us},
+                                {"steps", cm.cycles()},
+                                {"max_us", cm.cycle().max_us()},
+                                {"mean_us", cm.cycle().mean_us()},
+                                {"deadline_misses", cm.deadline_misses() + (rt_mode ? host_.control_missed_releases : 0)},
+                                {"overruns", cm.cycle().overruns()},
+                                {"slips", cm.slips()},
+                                {"stage_overruns", cm.stage_overruns()},
+                                {"level", rt::to_string(control_->degradation().level())},
+                                {"degraded_cycles", control_->degraded_cycles()},
+                                {"degraded_at_s", st.control_events.degraded_at_s >= 0.0 ? nlohmann::ordered_json(st.control_events.degraded_at_s) : nlohmann::ordered_json()},
+                                {"safe_stop_at_s", st.control_events.safe_stop_at_s >= 0.0 ? nlohmann::ordered_json(st.control_events.safe_stop_at_s) : nlohmann::ordered_json()},
+                                {"injected_us", dev_->stage_clock().injected_us(pc)}};
+    c["stages"] = stage_json(cm);
+    if (rt_mode) c["lateness_us"] = lateness_json(host_.control_lateness);
+    timing["control"] = c;
+    nlohmann::ordered_json v = {{"period_us", std::llround(vision_period_s_ * 1e6)},
+                                {"cycle_budget_us", vm.budget().cycle_budget_us},
+                                {"steps", vm.cycles()},
+                                {"frames", st.vision_records},
+                                {"frames_skipped", vision_->frames_skipped()},
+                                {"max_us", vm.cycle().max_us()},
+                                {"mean_us", vm.cycle().mean_us()},
+                                {"deadline_misses", vm.deadline_misses() + (rt_mode ? host_.vision_missed_releases : 0)},
+                                {"overruns", vm.cycle().overruns()},
+                                {"slips", vm.slips()},
+                                {"stage_overruns", vm.stage_overruns()},
+                                {"level", rt::to_string(vision_->degradation().level())},
+                                {"degraded_at_s", st.vision_events.degraded_at_s >= 0.0 ? nlohmann::ordered_json(st.vision_events.degraded_at_s) : nlohmann::ordered_json()},
+                                {"safe_stop_at_s", st.vision_events.safe_stop_at_s >= 0.0 ? nlohmann::ordered_json(st.vision_events.safe_stop_at_s) : nlohmann::ordered_json()},
+                                {"injected_us", dev_->stage_clock().injected_us(pv)},
+                                {"delay_us", delay_us_}};
+    v["stages"] = stage_json(vm);
+    if (rt_mode) v["lateness_us"] = lateness_json(host_.vision_lateness);
+    timing["vision"] = v;
+    return timing;
+  }
+
+  // safety: the supervisor's trip (reason, the values that caused it, describe()) and counts.
+  nlohmann::ordered_json safety_json() const {
+    const safety::SafetySupervisor& sv = control_->supervisor();
+    const safety::TripRecord& t = sv.trip();
+    nlohmann::ordered_json j;
+    j["trips"] = sv.stats().trips;
+    j["checks"] = sv.stats().checks;
+    j["vision_not_used_cycles"] = sv.stats().vision_not_used;
+    j["vision_stale_events"] = rec_->stats().vision_stale_events;
+    if (t.reason == safety::TripReason::none) {
+      j["reason"] = nullptr;
+      return j;
+    }
+    tff::FixedText<256> text;
+    safety::describe(t, text);
+    j["reason"] = safety::to_string(t.reason);
+    j["what"] = t.what;
+    j["axis"] = t.axis;
+    j["value"] = std::isfinite(t.value) ? nlohmann::ordered_json(t.value) : nlohmann::ordered_json(std::to_string(t.value));
+    j["limit"] = t.limit;
+    j["cycle"] = t.cycle;
+    j["time_s"] = static_cast<double>(t.time_us) * 1e-6;
+    j["description"] = text.c_str();
+    return j;
+  }
+
   RunOutcome summarise() {
     const RunStats& st = rec_->stats();
     const partitions::ControlRecord& last = st.last_control;
@@ -407,6 +550,14 @@ class Emulation {
         case StopReason::drives_tripped:
           out.reason = std::string("drives tripped (") + hal::kuka361::to_string(control_->drives().latched_reason()) + ")";
           break;
+        case StopReason::safety_trip: {
+          const safety::TripRecord& trip = control_->trip();
+          out.reason = std::string("safety: ") + safety::to_string(trip.reason);
+          if (trip.reason == safety::TripReason::drive_stop) {
+            out.reason += std::string(" (") + hal::kuka361::to_string(control_->drives().latched_reason()) + ")";
+          }
+          break;
+        }
         default: out.reason = partitions::to_string(r); break;
       }
     }
@@ -455,24 +606,8 @@ class Emulation {
     truth["tool_path_max_error_mm"] = st.truth_path_max_err;
     truth["tool_path_rms_error_mm"] = tn > 0 ? std::sqrt(st.truth_path_err2 / tn) : 0.0;
     j["truth"] = truth;
-    nlohmann::ordered_json timing;
-    const bool rt = opt_.realtime;
-    const SeriesStats& cc = rt ? host_.control_us : st.control_cost_us;
-    const SeriesStats& vc = rt ? host_.vision_us : st.vision_cost_us;
-    timing["model"] = rt ? "measured on the host" : "lockstep charged execution times (cost_model.hpp)";
-    timing["control"] = {{"period_us", control_period_us_},
-                         {"steps", st.control_records},
-                         {"max_us", cc.max},
-                         {"mean_us", cc.mean()},
-                         {"deadline_misses", rt ? host_.control_misses : st.control_over_budget}};
-    timing["vision"] = {{"period_us", std::llround(vision_period_s_ * 1e6)},
-                        {"steps", vision_->steps()},
-                        {"frames", st.vision_records},
-                        {"max_us", vc.max},
-                        {"mean_us", vc.mean()},
-                        {"deadline_misses", rt ? host_.vision_misses : st.vision_over_budget},
-                        {"delay_us", delay_us_}};
-    j["timing"] = timing;
+    j["timing"] = timing_json();
+    j["safety"] = safety_json();
     j["vision"] = {{"results", st.vision_results}, {"scan_failures", st.scan_failures}, {"no_pose", st.no_pose}};
     const auto& ds = control_->force_sensor().stats();
     j["can"] = {{"frames", dev_->can_frames()},

@@ -8,6 +8,7 @@
 
 #include <toml++/toml.h>
 
+#include "rt/stage_monitor.hpp"
 #include "runner/skill_settings.hpp"
 
 namespace visforce::emu {
@@ -495,6 +496,30 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
     r.fail("firmware.vision.polarity", "expected dark_to_bright, bright_to_dark or either");
   }
   if (f.object_side != "left" && f.object_side != "right") r.fail("firmware.vision.object_side", "expected left or right");
+
+  // [timing.inject]: per-stage injected execution time, keyed by the budgets' stage names.
+  for (std::size_t i = 0; i < rt::kControlBudget.kStages; ++i) {
+    const std::string name = rt::kControlBudget.stages[i].name;
+    const std::string key = "timing.inject.control." + name + "_us";
+    if (!r.has(key)) continue;
+    double us = 0.0;
+    r.number(key, us);
+    if (!(us >= 0.0 && us <= 1e7)) r.fail(key, "must be in [0, 10 000 000] us");
+    s.timing.control_us.emplace_back(name, us);
+  }
+  for (std::size_t i = 0; i < rt::kVisionBudget.kStages; ++i) {
+    const std::string name = rt::kVisionBudget.stages[i].name;
+    const std::string key = "timing.inject.vision." + name + "_us";
+    if (!r.has(key)) continue;
+    double us = 0.0;
+    r.number(key, us);
+    if (!(us >= 0.0 && us <= 1e7)) r.fail(key, "must be in [0, 10 000 000] us");
+    s.timing.vision_us.emplace_back(name, us);
+  }
+  r.number("timing.inject.from_s", s.timing.from_s);
+  r.number("timing.inject.to_s", s.timing.to_s);
+  if (!(s.timing.from_s >= 0.0)) r.fail("timing.inject.from_s", "must be >= 0");
+  if (std::isfinite(s.timing.to_s) && !(s.timing.to_s > s.timing.from_s)) r.fail("timing.inject.to_s", "must be after from_s");
 
   r.string("task.program", s.task.program);
   r.string("task.main", s.task.main);

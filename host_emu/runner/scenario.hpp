@@ -142,6 +142,17 @@ struct RunnerSpec {
   double tail_s = 0.2;            ///< simulated time after the program ends
 };
 
+/// [timing]: execution time injected into the partitions' stages (docs/timing.md), by stage
+/// name as in rt::kControlBudget / rt::kVisionBudget: `timing.inject.control.<stage>_us`,
+/// `timing.inject.vision.<stage>_us`, the window `timing.inject.from_s` / `to_s` (default: the
+/// whole run). Lockstep charges it as simulated time; real time spends it busy-waiting.
+struct TimingSpec {
+  std::vector<std::pair<std::string, double>> control_us;  ///< stage name → µs
+  std::vector<std::pair<std::string, double>> vision_us;
+  double from_s = 0.0;
+  double to_s = kNaN;  ///< NaN: to the end
+};
+
 struct TaskSection {
   std::string program;            ///< the task program (book's language)
   std::string main;               ///< title (or index) of the main subtask; "" = automatic
@@ -170,6 +181,7 @@ struct Scenario {
   StartSpec start;
   Calibration calib;  ///< what the firmware is told; every key defaults to the truth
   FirmwareSpec firmware;
+  TimingSpec timing;
   TaskSection task;
   /// `--set task.<axis>.<field>=value` and `task.until...`: edits of the main subtask's spec,
   /// applied after the program is parsed (firmware_setup.hpp).

@@ -35,8 +35,9 @@ class RecordingAnalogOut final : public hal::AnalogOut {
   hal::HalStatus write(const hal::AnalogVolts& v) override {
     volts = v;
     ++writes;
-    return hal::HalStatus::ok;
+    return fail ? hal::HalStatus::io_error : hal::HalStatus::ok;
   }
+  bool fail = false;
   double max_abs_volts() const override { return 10.0; }
   /// The joint velocities the references command (controller joints).
   JointVec joint_velocities() const {
@@ -56,9 +57,36 @@ class RecordingIo final : public hal::DigitalIo {
   }
   hal::HalStatus read_inputs(hal::DigitalInputs& in) override {
     in = hal::DigitalInputs{};
+    in.emergency_stop = emergency_stop;
     return hal::HalStatus::ok;
   }
   hal::DigitalOutputs out{};
+  bool emergency_stop = false;
+};
+
+/// Stage stamps from the test's clock plus a scripted execution time per stage (µs), as the
+/// emulator's lockstep clock charges them: stamp = cycle start + the sum of the stages so far.
+class ScriptedStageClock final : public hal::StageClock {
+ public:
+  explicit ScriptedStageClock(const hal::Clock& clock) : clock_(clock) {}
+  TimeUs cycle_start(hal::PartitionId p, TimeUs now) override {
+    (void)now;
+    start_[static_cast<int>(p)] = clock_.now_us();
+    spent_[static_cast<int>(p)] = 0;
+    return start_[static_cast<int>(p)];
+  }
+  TimeUs stage_end(hal::PartitionId p, std::uint8_t stage, std::uint32_t) override {
+    const int i = static_cast<int>(p);
+    spent_[i] += (i == 0 ? control_us[stage] : vision_us[stage]);
+    return start_[i] + spent_[i];
+  }
+  TimeUs control_us[8] = {};
+  TimeUs vision_us[8] = {};
+
+ private:
+  const hal::Clock& clock_;
+  TimeUs start_[2] = {};
+  TimeUs spent_[2] = {};
 };
 
 /// A configuration of the robot away from its singularities (wrist bent, elbow bent).
@@ -85,7 +113,7 @@ struct PartitionRig {
     config.force.calibration.tool.mass_kg = 0.0;
     config.camera.T_ee_cam = make_pose(rot_x(3.14159265358979323846), Vec3(55.0, 0.0, 100.0));
     encoders.q = working_joints();
-    hal_ = std::make_unique<hal::Hal>(hal::Hal{clock, fw_node, analog, encoders, io, frames, watchdog});
+    hal_ = std::make_unique<hal::Hal>(hal::Hal{clock, fw_node, analog, encoders, io, frames, watchdog, &stage_clock});
     control = std::make_unique<partitions::ControlPartition>(*hal_, channels, config, devices, skills);
     vision = std::make_unique<partitions::VisionPartition>(*hal_, channels, config, skills);
   }
@@ -117,6 +145,7 @@ struct PartitionRig {
   }
 
   hal::ManualClock clock;
+  ScriptedStageClock stage_clock{clock};
   hal::posix::InProcessCanBus bus;
   hal::posix::InProcessCanBus::Node& fw_node;
   hal::posix::InProcessCanBus::Node& sensor_node;

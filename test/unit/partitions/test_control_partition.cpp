@@ -144,9 +144,13 @@ TEST(ControlPartition, UsesVisionFeaturesAndRejectsStaleOnes) {
   rig.run_control_until(exposure + 200'001);
   EXPECT_NEAR(rig.control->last_record().V_tf_cmd(1), 6.0, 1e-12);
   rig.step_control();
+  // Too old for the task's vision policy (hold): not fed to the controller at all, and the
+  // velocity set-points are held at 0.
   EXPECT_EQ(rig.control->last_record().V_tf_cmd(1), 0.0);
-  EXPECT_TRUE(rig.control->last_record().flags & tff::kFeatureStale);
+  EXPECT_TRUE(rig.control->last_record().flags & tff::kFeatureInvalid);
   EXPECT_EQ(rig.control->last_record().vision_age_us, -1);
+  EXPECT_EQ(rig.control->vision_use(), safety::VisionUse::hold);
+  EXPECT_EQ(rig.control->last_record().speed_scale, 0.0);
 }
 
 TEST(ControlPartition, RejectsFeaturesOfAnotherSubtask) {
@@ -255,13 +259,16 @@ TEST(ControlPartition, SkillHooksContributeToTheCycle) {
 TEST(ControlPartition, ForceLimitStopsTheRobot) {
   PartitionRig rig("TASK hold { task frame: fixed y: force 20 N until time > 100 s }");
   rig.config.force.force_limit_n = 100.0;
+  rig.config.force.moment_limit_nmm = 40'000.0;  // 150 N at the sensor is 45 000 N·mm at the tool centre
   ASSERT_TRUE(rig.start());
   Wrench W = Wrench::Zero();
   W(0) = 150.0;
   rig.node.set_wrench(W);
   rig.run_control_until(rig.now + 500'000);
   EXPECT_EQ(rig.control->phase(), ControlPhase::stopped);
-  EXPECT_EQ(rig.control->reason(), StopReason::force_limit);
+  EXPECT_EQ(rig.control->reason(), StopReason::safety_trip);
+  EXPECT_EQ(rig.control->trip().reason, safety::TripReason::contact_force);
+  EXPECT_DOUBLE_EQ(rig.control->trip().limit, 100.0);
 }
 
 TEST(ControlPartition, SilentSensorStopsTheRobot) {
@@ -275,7 +282,8 @@ TEST(ControlPartition, SilentSensorStopsTheRobot) {
     rig.now += 10'000;
   }
   EXPECT_EQ(rig.control->phase(), ControlPhase::stopped);
-  EXPECT_EQ(rig.control->reason(), StopReason::force_sensor_failed);
+  EXPECT_EQ(rig.control->reason(), StopReason::safety_trip);
+  EXPECT_EQ(rig.control->trip().reason, safety::TripReason::ft_sample_stale);
 }
 
 TEST(ControlPartition, NoProgramIsAnError) {
@@ -301,6 +309,9 @@ TEST(ControlPartition, PublishesPosesRecordsAndStatus) {
 
 TEST(ControlPartition, StepDoesNotAllocate) {
   PartitionRig rig("TASK move { task frame: variable x: velocity 10 mm/s y: force 20 N θz: track on velocities until time > 100 s }");
+  // Tracking on a robot that does not move (the encoders stand still) turns fast.
+  rig.config.safety.supervisor.angular_speed_ceiling_rad_s = 5.0;
+  rig.config.safety.task.max_angular_speed_rad_s = 5.0;
   ASSERT_TRUE(rig.start());
   for (int i = 0; i < 10; ++i) {
     rig.run_bus(rig.now);

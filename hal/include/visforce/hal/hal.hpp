@@ -13,6 +13,7 @@
 #include "visforce/hal/digital_io.hpp"
 #include "visforce/hal/encoder_in.hpp"
 #include "visforce/hal/frame_grabber.hpp"
+#include "visforce/hal/stage_clock.hpp"
 #include "visforce/hal/watchdog.hpp"
 
 namespace visforce::hal {
@@ -25,6 +26,8 @@ struct Hal {
   DigitalIo& digital_io;        ///< drive enables, brakes, emergency stop
   FrameGrabber& frame_grabber;  ///< camera images (vision partition)
   Watchdog& watchdog;           ///< kicked by the control partition every cycle
+  /// Time stamps of the partitions' stage monitors; null: measured with `clock`.
+  StageClock* stage_clock = nullptr;
 };
 
 }  // namespace visforce::hal
