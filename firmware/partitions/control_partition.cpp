@@ -474,6 +474,13 @@ void ControlPartition::run_program(TimeUs now) {
     return;
   }
   qd_cmd_ = joint_cmd_.qdot;
+  // A joint at an end of its range is held there: its outward command is zeroed, as the drive
+  // layer would (the supervisor then sees what reaches the drives and trips only a joint
+  // beyond the range by its margin).
+  const robot::JointLimits& jl = cfg_.robot.limits;
+  for (int i = 0; i < 6; ++i) {
+    if ((q_(i) >= jl.q_max(i) && qd_cmd_(i) > 0.0) || (q_(i) <= jl.q_min(i) && qd_cmd_(i) < 0.0)) qd_cmd_(i) = 0.0;
+  }
   if (relative_rate != 0.0) {
     // The joint solve may scale the whole twist down (velocity limits): the relation turns
     // by what the robot does, not by what was asked.

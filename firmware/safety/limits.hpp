@@ -47,9 +47,9 @@ struct TaskLimits {
   double max_force_n = 150.0;          ///< |F| of W_tf (N)
   double max_torque_nmm = 15'000.0;    ///< |M| of W_tf (N·mm)
   double max_linear_speed_mm_s = 100.0;  ///< |v| of V_tf_cmd
-  /// |ω| of V_tf_cmd: the skills turn the task frame at up to about 1.3 rad/s (a 90° corner
-  /// taken at 50 mm/s in the emulator), hence 2.
-  double max_angular_speed_rad_s = 2.0;
+  /// |ω| of V_tf_cmd: contour following turns the task frame at κ·v plus its feedback, up to
+  /// about 2.7 rad/s on the sine contour at 75 mm/s in the emulator, hence 4.
+  double max_angular_speed_rad_s = 4.0;
   VisionPolicy vision{};
   ContactPolicy contact{};
 };
@@ -68,7 +68,7 @@ struct SupervisorConfig {
   double force_ceiling_n = kForceCeilingN;       ///< may be lowered, never raised
   double torque_ceiling_nmm = kTorqueCeilingNmm; ///< may be lowered, never raised
   double linear_speed_ceiling_mm_s = 250.0;      ///< task speed limits are clamped to these
-  double angular_speed_ceiling_rad_s = 3.0;
+  double angular_speed_ceiling_rad_s = 6.0;
 };
 
 }  // namespace visforce::safety
