@@ -14,6 +14,7 @@ using hal::kuka361::DriveState;
 // The work the outputs stage reports to the StageClock (hal/stage_clock.hpp), per part.
 constexpr std::uint32_t kOutputsSolve = 1;   // relation, (A.9), damped joint solve
 constexpr std::uint32_t kOutputsDrives = 2;  // drive sequencing and references
+constexpr std::uint32_t kOutputsSkill = 4;   // a skill's relation and end-effector turn
 using hal::schunk::SchunkStatus;
 
 // Whether a startup failure of the SCHUNK driver is final (no retry left).
@@ -467,7 +468,7 @@ void ControlPartition::run_program(TimeUs now) {
   }
   const Twist V_ee = robot::task_twist_to_ee(T_ee_tf_, V_robot);  // (A.9)
   joint_cmd_ = robot::twist_to_joint_velocities(kin_.J_ee, V_ee, cfg_.robot.limits.qdot_max, cfg_.robot.dls);
-  solve_us_ = lap(rt::ControlStage::outputs, kOutputsSolve);
+  solve_us_ = lap(rt::ControlStage::outputs, hooks_ != nullptr ? kOutputsSolve | kOutputsSkill : kOutputsSolve);
   if (joint_cmd_.status == robot::JointSolveStatus::invalid_input) {
     // A non-finite Jacobian or twist: the supervisor trips non_finite on the command.
     qd_cmd_.setConstant(std::numeric_limits<double>::quiet_NaN());

@@ -9,10 +9,10 @@
 // timing_overrun stop all run on them, deterministically. The host's measured step times go to
 // host_timing.json.
 //
-// The figures are the production board's estimates of docs/timing.md (Cortex-M7 instruction
-// counts × 1.5 cycles per instruction at 400 MHz) rounded up to about twice that: below the
-// stage budgets of rt::kControlBudget / rt::kVisionBudget, as a board within its budgets would
-// be. They are a model, not a measurement of a board.
+// The figures are nominal times for the production board, above the estimates of
+// docs/timing.md (Cortex-M7 instruction counts × 1.5 cycles per instruction at 400 MHz) and
+// below the stage budgets of rt::kControlBudget / rt::kVisionBudget, as a board within its
+// budgets would be. They are a model, not a measurement of a board.
 
 #include <cstdint>
 #include <limits>
@@ -22,16 +22,21 @@
 
 namespace visforce::emu {
 
-/// Control stages (work as the control partition reports it: 0 = nothing done).
+/// Control stages (work as the control partition reports it: 0 = nothing done). The totals
+/// are those of the emulator's earlier whole-step model (170 µs per cycle before the program
+/// runs, 320 µs running a generic subtask, 380 µs with a skill), so that the drive references
+/// reach the servos at the same simulated times as before; every stage stays within its
+/// budget (rt::kControlBudget).
 struct ControlCostTable {
-  std::uint32_t kinematics_us = 30;          ///< encoders, FK and Jacobians
-  std::uint32_t force_acquisition_us = 25;   ///< SCHUNK driver cycle and force pipeline
-  std::uint32_t program_us = 15;             ///< mailbox, sequencer, hybrid controller (work 1)
-  std::uint32_t skill_us = 10;               ///< a skill's control hooks besides (work 2)
-  std::uint32_t safety_us = 10;              ///< SafetySupervisor::check
-  std::uint32_t joint_solve_us = 110;        ///< outputs, work bit 0: relation, (A.9), DLS solve
-  std::uint32_t drives_us = 20;              ///< outputs, work bit 1: drive step, DAC frames
-  std::uint32_t logging_us = 10;             ///< pose sample, telemetry record, status
+  std::uint32_t kinematics_us = 55;          ///< encoders, FK and Jacobians
+  std::uint32_t force_acquisition_us = 45;   ///< SCHUNK driver cycle and force pipeline
+  std::uint32_t program_us = 10;             ///< mailbox, sequencer, hybrid controller (work 1)
+  std::uint32_t skill_us = 30;               ///< a skill's control hooks besides (work 2)
+  std::uint32_t safety_us = 15;              ///< SafetySupervisor::check
+  std::uint32_t joint_solve_us = 125;        ///< outputs, work bit 0: relation, (A.9), DLS solve
+  std::uint32_t drives_us = 50;              ///< outputs, work bit 1: drive step, DAC frames
+  std::uint32_t skill_outputs_us = 30;       ///< outputs, work bit 2: a skill's relation and end-effector turn
+  std::uint32_t logging_us = 20;             ///< pose sample, telemetry record, status
 };
 
 /// Vision stages.
@@ -54,7 +59,9 @@ inline std::uint32_t control_stage_cost_us(const ControlCostTable& t, rt::Contro
     case rt::ControlStage::force_acquisition: return t.force_acquisition_us;
     case rt::ControlStage::hybrid_controller: return t.program_us + (work >= 2 ? t.skill_us : 0u);
     case rt::ControlStage::safety: return t.safety_us;
-    case rt::ControlStage::outputs: return ((work & 1u) ? t.joint_solve_us : 0u) + ((work & 2u) ? t.drives_us : 0u);
+    case rt::ControlStage::outputs:
+      return ((work & 1u) ? t.joint_solve_us : 0u) + ((work & 2u) ? t.drives_us : 0u) +
+             ((work & 4u) ? t.skill_outputs_us : 0u);
     case rt::ControlStage::logging: return t.logging_us;
     case rt::ControlStage::count: break;
   }
