@@ -106,12 +106,12 @@ void VisionPartition::run_cycle(TimeUs now) {
     stage_end(rt::VisionStage::grab, 0);
     return;
   }
-  // Reduced processing: every second frame (by its sequence) is released unprocessed; at safe
-  // stop every frame is.
+  // Reduced processing: every second frame is released unprocessed; at safe stop every frame is.
   const bool control_degraded = !history_.empty() && history_.newest().degraded;
   const bool stopped = degradation_.level() == rt::DegradationLevel::safe_stop;
   const bool reduced = stopped || !degradation_.run_optional() || control_degraded;
-  if (stopped || (reduced && (frame.sequence & 1u) != 0u)) {
+  skip_next_ = reduced && !skip_next_;
+  if (stopped || (reduced && !skip_next_)) {
     ++skipped_;
     grabber_.release_processed(false);
     stage_end(rt::VisionStage::grab, 0);

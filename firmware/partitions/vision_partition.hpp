@@ -98,6 +98,7 @@ class VisionPartition {
   TimeUs stamp_ = 0;
   TimeUs cycle_stamp_ = 0;
   std::uint32_t skipped_ = 0;
+  bool skip_next_ = false;  ///< reduced processing: alternates processed and skipped frames
 };
 
 }  // namespace visforce::partitions

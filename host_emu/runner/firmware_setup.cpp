@@ -197,6 +197,23 @@ FirmwareSetup make_firmware_setup(const Scenario& s, const ImageWindow& window, 
   c.force.max_missing_samples = static_cast<std::uint16_t>(std::max(1, s.firmware.max_missing_samples));
   c.force.force_limit_n = s.firmware.force_limit_n;
   c.force.moment_limit_nmm = s.firmware.moment_limit_nmm;
+  // Safety policies and the degradation of both partitions ([firmware.safety], [firmware.timing]).
+  const FirmwareSpec& fw = s.firmware;
+  c.safety.task.vision.action = fw.vision_stale == "stop"        ? safety::VisionStaleAction::stop
+                                : fw.vision_stale == "slow_down" ? safety::VisionStaleAction::slow_down
+                                                                 : safety::VisionStaleAction::hold;
+  c.safety.task.vision.slow_scale = fw.vision_slow_scale;
+  c.safety.task.vision.stop_age_us = static_cast<TimeUs>(std::llround(fw.vision_stop_age_s * 1e6));
+  c.safety.task.contact.required = fw.contact_lost_s > 0.0;
+  if (fw.contact_lost_s > 0.0) c.safety.task.contact.lost_after_us = static_cast<TimeUs>(std::llround(fw.contact_lost_s * 1e6));
+  c.safety.supervisor.max_ft_age_us = static_cast<TimeUs>(std::llround(fw.max_ft_age_ms * 1e3));
+  rt::DegradationConfig deg;
+  deg.degrade_after = static_cast<std::uint16_t>(fw.degrade_after);
+  deg.stop_after = static_cast<std::uint16_t>(fw.stop_after);
+  deg.recover_after = static_cast<std::uint16_t>(fw.recover_after);
+  deg.degraded_speed_scale = fw.degraded_speed_scale;
+  c.timing.control = deg;
+  c.timing.vision = deg;
   c.tool.T_ee_tcp = cal.tool.T_ee_tcp();
   c.tool.radius_mm = cal.tool.contact.radius;
   c.tool.compliance_mm_n = cal.tool.contact.compliance;

@@ -457,6 +457,28 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   r.integer("firmware.max_missing_samples", f.max_missing_samples);
   r.number("firmware.max_feature_age_ms", f.max_feature_age_ms);
   r.number("firmware.startup_timeout_s", f.startup_timeout_s);
+  r.string("firmware.safety.vision_stale", f.vision_stale);
+  if (f.vision_stale != "hold" && f.vision_stale != "slow_down" && f.vision_stale != "stop") {
+    r.fail("firmware.safety.vision_stale", "expected hold, slow_down or stop");
+  }
+  r.number("firmware.safety.vision_slow_scale", f.vision_slow_scale);
+  if (!(f.vision_slow_scale > 0.0 && f.vision_slow_scale <= 1.0)) r.fail("firmware.safety.vision_slow_scale", "must be in (0, 1]");
+  r.number("firmware.safety.vision_stop_age_s", f.vision_stop_age_s);
+  r.number("firmware.safety.contact_lost_s", f.contact_lost_s);
+  r.number("firmware.safety.max_ft_age_ms", f.max_ft_age_ms);
+  if (!(f.max_ft_age_ms > 0.0)) r.fail("firmware.safety.max_ft_age_ms", "must be > 0");
+  r.integer("firmware.timing.degrade_after", f.degrade_after);
+  r.integer("firmware.timing.stop_after", f.stop_after);
+  r.integer("firmware.timing.recover_after", f.recover_after);
+  r.number("firmware.timing.degraded_speed_scale", f.degraded_speed_scale);
+  {
+    rt::DegradationConfig d;
+    d.degrade_after = static_cast<std::uint16_t>(std::clamp(f.degrade_after, 0, 65535));
+    d.stop_after = static_cast<std::uint16_t>(std::clamp(f.stop_after, 0, 65535));
+    d.recover_after = static_cast<std::uint16_t>(std::clamp(f.recover_after, 0, 65535));
+    d.degraded_speed_scale = f.degraded_speed_scale;
+    if (!d.valid()) r.fail("firmware.timing", "degrade_after must be below stop_after and degraded_speed_scale in (0, 1]");
+  }
   r.number("firmware.vision.rate_hz", f.vision_rate_hz);
   r.integer("firmware.vision.n_lines", f.n_lines);
   r.integer("firmware.vision.line_spacing", f.line_spacing);

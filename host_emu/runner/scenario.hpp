@@ -127,6 +127,17 @@ struct FirmwareSpec {
   std::string object_side = "left";         ///< left | right (of the contour in the image)
   bool always_scan_contour = false;
   bool tls = true;
+  // [firmware.safety] (docs/safety.md): the supervisor's task policies for every subtask.
+  std::string vision_stale = "hold";  ///< hold | slow_down | stop
+  double vision_slow_scale = 0.25;
+  double vision_stop_age_s = 2.0;     ///< hold / slow_down that lasts this long trips (0: never)
+  double contact_lost_s = 0.0;        ///< > 0: every subtask must keep contact; lost this long trips
+  double max_ft_age_ms = 25.0;        ///< F/T sample age limit
+  // [firmware.timing] (docs/timing.md): the degradation policy of both partitions.
+  int degrade_after = 2;
+  int stop_after = 5;
+  int recover_after = 100;
+  double degraded_speed_scale = 0.5;
   /// [firmware.skills]: the skill layer's parameters by dotted key (skill_settings.hpp);
   /// booleans as 0/1.
   std::vector<std::pair<std::string, double>> skills;
