@@ -252,6 +252,94 @@ TEST(VisionPartition, StepDoesNotAllocate) {
   EXPECT_EQ(c.rig.vision->last_result().status, VisionStatus::ok);
 }
 
+TEST(VisionTiming, ContourModeStagesAreMeasuredWithTheStageClock) {
+  ContourRig c(kAlignProgram);
+  for (int i = 0; i < 8; ++i) c.rig.stage_clock.vision_us[i] = 100 * (i + 1);
+  c.poses_around(1'000'000);
+  c.grab(1'000'000, 10.0, 0.0);
+  c.rig.clock.set(1'080'000);
+  c.rig.vision->step(1'080'000);
+  ASSERT_EQ(c.rig.vision->last_result().status, VisionStatus::ok);
+  const rt::VisionMonitor& m = c.rig.vision->monitor();
+  using rt::VisionStage;
+  EXPECT_EQ(m.stage(VisionStage::grab).last_us(), 100u);
+  EXPECT_EQ(m.stage(VisionStage::isef_scan).last_us(), 200u);
+  EXPECT_EQ(m.stage(VisionStage::fits).last_us(), 400u);
+  EXPECT_EQ(m.stage(VisionStage::geometry).last_us(), 500u);
+  EXPECT_EQ(m.stage(VisionStage::logging).last_us(), 800u);
+  // Stages the contour mode does not run are not recorded.
+  EXPECT_EQ(m.stage(VisionStage::relative_area).count(), 0u);
+  EXPECT_EQ(m.stage(VisionStage::matching).count(), 0u);
+  EXPECT_EQ(m.stage(VisionStage::feedforward).count(), 0u);
+  EXPECT_EQ(m.cycle().last_us(), 100u + 200u + 400u + 500u + 800u);
+  EXPECT_EQ(m.cycles(), 1u);
+}
+
+TEST(VisionTiming, ReducesProcessingWhileTheControlPartitionIsDegraded) {
+  ContourRig c(kAlignProgram);
+  for (TimeUs s = 950'000; s <= 1'050'000; s += 10'000) {
+    PoseSample p = sample_at(s, c.q);
+    p.T_ee_tf = c.rig.config.camera.T_ee_cam;
+    p.degraded = true;
+    ASSERT_TRUE(c.rig.channels.poses.push(p, s));
+  }
+  c.grab(1'000'000, 10.0, 0.0);
+  c.rig.vision->step(1'080'000);
+  c.grab(1'040'000, 10.0, 0.0);
+  c.rig.vision->step(1'120'000);
+  // One processed, one released unprocessed; no log record while reduced (optional stage).
+  EXPECT_EQ(c.rig.vision->published(), 1u);
+  EXPECT_EQ(c.rig.vision->frames_skipped(), 1u);
+  EXPECT_EQ(c.rig.channels.vision_log.size(), 0u);
+  EXPECT_EQ(c.rig.vision->monitor().stage(rt::VisionStage::logging).count(), 0u);
+}
+
+// Eight vision cycles 40 ms apart, each with a fresh frame, with `stage` taking 15 ms (over
+// the 10 ms cycle budget).
+void run_slow_stage(ContourRig& c, rt::VisionStage stage, TimeUs& t) {
+  c.rig.stage_clock.vision_us[static_cast<int>(stage)] = 15'000;
+  for (int k = 0; k < 8; ++k, t += 40'000) {
+    c.poses_around(t);
+    c.grab(t, 10.0, 0.0);
+    c.rig.clock.set(t + 80'000);
+    c.rig.vision->step(t + 80'000);
+  }
+}
+
+int level_changes(ContourRig& c) {
+  rt::SpscRing<partitions::PartitionEvent, partitions::kEventLogCapacity>::Message m;
+  int changes = 0;
+  while (c.rig.channels.vision_events.pop(m)) changes += m.value.kind == partitions::EventKind::level_change;
+  return changes;
+}
+
+TEST(VisionTiming, ASlowProcessingStageDegradesAndShedsEverySecondFrame) {
+  ContourRig c(kAlignProgram);
+  TimeUs t = 1'000'000;
+  run_slow_stage(c, rt::VisionStage::isef_scan, t);
+  // Overruns in cycles 1 and 2 degrade; from then on every second frame is released
+  // unprocessed (an on-time cycle), so the run of overruns never reaches five.
+  EXPECT_EQ(c.rig.vision->degradation().level(), rt::DegradationLevel::degraded);
+  EXPECT_EQ(c.rig.vision->frames_skipped(), 3u);
+  EXPECT_EQ(c.rig.vision->published(), 5u);
+  EXPECT_EQ(c.rig.vision->monitor().cycle().overruns(), 5u);
+  EXPECT_EQ(c.rig.vision->monitor().stage(rt::VisionStage::isef_scan).overruns(), 5u);
+  EXPECT_EQ(level_changes(c), 1);
+}
+
+TEST(VisionTiming, FiveOverrunsInARowStopPublishing) {
+  ContourRig c(kAlignProgram);
+  TimeUs t = 1'000'000;
+  run_slow_stage(c, rt::VisionStage::grab, t);  // every cycle, processed or not, overruns
+  EXPECT_EQ(c.rig.vision->degradation().level(), rt::DegradationLevel::safe_stop);
+  EXPECT_EQ(level_changes(c), 2);  // nominal -> degraded -> safe_stop
+  const std::uint32_t published = c.rig.vision->published();
+  c.poses_around(t);
+  c.grab(t, 10.0, 0.0);
+  c.rig.vision->step(t + 80'000);
+  EXPECT_EQ(c.rig.vision->published(), published);  // safe stop: nothing more
+}
+
 TEST(ContourFeatures, FeaturesNeedAFittingAxis) {
   tff::Program p;
   tff::ParseError err;
