@@ -113,7 +113,8 @@ struct PartitionBudget {
 
 // ---- the two partitions (issue 9 item 1; reasoning and measurements in docs/timing.md) ----
 
-/// Stages of one control cycle, in execution order.
+/// Stages of one control cycle. The partition runs kinematics first (the force pipeline needs
+/// the sensor's orientation), then the others in this order (docs/timing.md).
 enum class ControlStage : std::uint8_t {
   force_acquisition = 0,  ///< SCHUNK driver cycle (CAN) + force pipeline (bias, gravity, filter)
   kinematics,             ///< forward kinematics and Jacobians

@@ -214,6 +214,14 @@ TEST(ControlSafety, TaskSpeedLinear) {
   EXPECT_EQ(rig.control->trip().limit, 120.0);
 }
 
+TEST(ControlSafety, TaskSpeedAngular) {
+  PartitionRig rig("TASK turn { task frame: fixed θz: velocity 0.5 rad/s until time > 100 s }");
+  rig.config.safety.task.max_angular_speed_rad_s = 0.3;
+  start_program(rig);
+  expect_tripped_this_cycle(rig, TripReason::task_speed_angular);
+  EXPECT_NEAR(rig.control->trip().value, 0.5, 1e-12);
+}
+
 TEST(ControlSafety, JointPositionBeyondItsRange) {
   PartitionRig rig(kMove);
   start_moving(rig);
