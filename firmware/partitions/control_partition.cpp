@@ -10,12 +10,12 @@ namespace visforce::partitions {
 namespace {
 
 using hal::kuka361::DriveState;
+using hal::schunk::SchunkStatus;
 
 // The work the outputs stage reports to the StageClock (hal/stage_clock.hpp), per part.
 constexpr std::uint32_t kOutputsSolve = 1;   // relation, (A.9), damped joint solve
 constexpr std::uint32_t kOutputsDrives = 2;  // drive sequencing and references
 constexpr std::uint32_t kOutputsSkill = 4;   // a skill's relation and end-effector turn
-using hal::schunk::SchunkStatus;
 
 // Whether a startup failure of the SCHUNK driver is final (no retry left).
 bool sensor_start_failed(SchunkStatus s) {
@@ -150,32 +150,11 @@ void ControlPartition::end_cycle() {
   last_cycle_ = r;
   const rt::DegradationEvent d = degradation_.update(r.overrun, r.cycle);
   if (degradation_.level() == rt::DegradationLevel::degraded) ++degraded_cycles_;
-  if (r.overrun) {
-    PartitionEvent e;
-    e.t_us = cycle_now_;
-    e.partition = static_cast<std::uint8_t>(hal::PartitionId::control);
-    e.kind = EventKind::overrun;
-    e.cycle = r.cycle;
-    e.duration_us = r.duration_us;
-    e.budget_us = monitor_.budget().cycle_budget_us;
-    e.stage_overruns = r.stage_overruns;
-    e.worst_stage = r.worst_stage;
-    e.worst_stage_us = monitor_.stage(static_cast<std::size_t>(r.worst_stage)).last_us();
-    e.level = d.level;
-    e.consecutive = d.consecutive_overruns;
-    push_event(e);
-  }
-  if (d.changed) {
-    PartitionEvent e;
-    e.t_us = cycle_now_;
-    e.partition = static_cast<std::uint8_t>(hal::PartitionId::control);
-    e.kind = EventKind::level_change;
-    e.cycle = r.cycle;
-    e.level = d.level;
-    e.previous = d.previous;
-    e.consecutive = d.consecutive_overruns;
-    push_event(e);
-  }
+  PartitionEvent events[2];
+  const int n = timing_events(static_cast<std::uint8_t>(hal::PartitionId::control), cycle_now_, r, d,
+                              monitor_.budget().cycle_budget_us,
+                              monitor_.stage(static_cast<std::size_t>(r.worst_stage)).last_us(), events);
+  for (int i = 0; i < n; ++i) push_event(events[i]);
 }
 
 void ControlPartition::run_cycle(TimeUs now) {

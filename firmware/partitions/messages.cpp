@@ -59,6 +59,34 @@ const char* to_string(EventKind k) {
   return "unknown_event_kind";
 }
 
+int timing_events(std::uint8_t partition, TimeUs t_us, const rt::CycleReport& r, const rt::DegradationEvent& d,
+                  std::uint32_t cycle_budget_us, std::uint32_t worst_stage_us, PartitionEvent (&out)[2]) {
+  int n = 0;
+  PartitionEvent base;
+  base.t_us = t_us;
+  base.partition = partition;
+  base.cycle = r.cycle;
+  base.level = d.level;
+  base.consecutive = d.consecutive_overruns;
+  if (r.overrun) {
+    PartitionEvent& e = out[n++];
+    e = base;
+    e.kind = EventKind::overrun;
+    e.duration_us = r.duration_us;
+    e.budget_us = cycle_budget_us;
+    e.stage_overruns = r.stage_overruns;
+    e.worst_stage = r.worst_stage;
+    e.worst_stage_us = worst_stage_us;
+  }
+  if (d.changed) {
+    PartitionEvent& e = out[n++];
+    e = base;
+    e.kind = EventKind::level_change;
+    e.previous = d.previous;
+  }
+  return n;
+}
+
 const char* to_string(VisionMode m) {
   switch (m) {
     case VisionMode::none: return "none";

@@ -244,6 +244,12 @@ struct PartitionEvent {
   safety::TripRecord trip{};         ///< safety_trip
 };
 
+/// The timing events of a completed cycle, into `out`: an overrun (when `r.overrun`) and a
+/// level change (when `d.changed`). `worst_stage_us` is the time of `r.worst_stage` in this
+/// cycle. Returns how many (0, 1 or 2).
+int timing_events(std::uint8_t partition, TimeUs t_us, const rt::CycleReport& r, const rt::DegradationEvent& d,
+                  std::uint32_t cycle_budget_us, std::uint32_t worst_stage_us, PartitionEvent (&out)[2]);
+
 /// The supervisor's view of the control partition (latest value).
 struct ControlStatus {
   ControlPhase phase = ControlPhase::starting;

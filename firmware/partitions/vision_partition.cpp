@@ -27,28 +27,11 @@ void VisionPartition::end_cycle(TimeUs now) {
   const rt::CycleReport r = monitor_.end_cycle(stamp_);
   last_cycle_ = r;
   const rt::DegradationEvent d = degradation_.update(r.overrun, r.cycle);
-  PartitionEvent e;
-  e.t_us = now;
-  e.partition = static_cast<std::uint8_t>(hal::PartitionId::vision);
-  e.cycle = r.cycle;
-  e.level = d.level;
-  e.consecutive = d.consecutive_overruns;
-  if (r.overrun) {
-    e.kind = EventKind::overrun;
-    e.duration_us = r.duration_us;
-    e.budget_us = monitor_.budget().cycle_budget_us;
-    e.stage_overruns = r.stage_overruns;
-    e.worst_stage = r.worst_stage;
-    e.worst_stage_us = monitor_.stage(static_cast<std::size_t>(r.worst_stage)).last_us();
-    ch_.vision_events.push(e, now);
-  }
-  if (d.changed) {
-    e.kind = EventKind::level_change;
-    e.previous = d.previous;
-    e.duration_us = e.budget_us = e.stage_overruns = e.worst_stage_us = 0;
-    e.worst_stage = 0;
-    ch_.vision_events.push(e, now);
-  }
+  PartitionEvent events[2];
+  const int n = timing_events(static_cast<std::uint8_t>(hal::PartitionId::vision), now, r, d,
+                              monitor_.budget().cycle_budget_us,
+                              monitor_.stage(static_cast<std::size_t>(r.worst_stage)).last_us(), events);
+  for (int i = 0; i < n; ++i) ch_.vision_events.push(events[i], now);
 }
 
 void VisionPartition::step(TimeUs now) {

@@ -520,24 +520,18 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   if (f.object_side != "left" && f.object_side != "right") r.fail("firmware.vision.object_side", "expected left or right");
 
   // [timing.inject]: per-stage injected execution time, keyed by the budgets' stage names.
-  for (std::size_t i = 0; i < rt::kControlBudget.kStages; ++i) {
-    const std::string name = rt::kControlBudget.stages[i].name;
-    const std::string key = "timing.inject.control." + name + "_us";
-    if (!r.has(key)) continue;
-    double us = 0.0;
-    r.number(key, us);
-    if (!(us >= 0.0 && us <= 1e7)) r.fail(key, "must be in [0, 10 000 000] us");
-    s.timing.control_us.emplace_back(name, us);
-  }
-  for (std::size_t i = 0; i < rt::kVisionBudget.kStages; ++i) {
-    const std::string name = rt::kVisionBudget.stages[i].name;
-    const std::string key = "timing.inject.vision." + name + "_us";
-    if (!r.has(key)) continue;
-    double us = 0.0;
-    r.number(key, us);
-    if (!(us >= 0.0 && us <= 1e7)) r.fail(key, "must be in [0, 10 000 000] us");
-    s.timing.vision_us.emplace_back(name, us);
-  }
+  const auto read_injection = [&r](const char* partition, const auto& budget, auto& out) {
+    for (const rt::StageBudget& stage : budget.stages) {
+      const std::string key = std::string("timing.inject.") + partition + "." + stage.name + "_us";
+      if (!r.has(key)) continue;
+      double us = 0.0;
+      r.number(key, us);
+      if (!(us >= 0.0 && us <= 1e7)) r.fail(key, "must be in [0, 10 000 000] us");
+      out.emplace_back(stage.name, us);
+    }
+  };
+  read_injection("control", rt::kControlBudget, s.timing.control_us);
+  read_injection("vision", rt::kVisionBudget, s.timing.vision_us);
   r.number("timing.inject.from_s", s.timing.from_s);
   r.number("timing.inject.to_s", s.timing.to_s);
   if (!(s.timing.from_s >= 0.0)) r.fail("timing.inject.from_s", "must be >= 0");
