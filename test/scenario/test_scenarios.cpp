@@ -105,6 +105,17 @@ TEST(Scenarios, RealTimeSchedulerRunsThePartitionsOnThreads) {
   EXPECT_LT(t["control"]["steps"].get<int>(), 200);
   EXPECT_GT(r.summary["can"]["frames"].get<int>(), 200);
   EXPECT_NEAR(r.summary["sim_time_s"].get<double>(), 1.5, 0.3);
+  // Activation lateness of every activation, and the measured stage statistics.
+  for (const char* p : {"control", "vision"}) {
+    const auto& l = t[p]["lateness_us"];
+    EXPECT_EQ(l["samples"].get<int>(), t[p]["steps"].get<int>() + t[p]["slips"].get<int>()) << p;
+    EXPECT_GE(l["p50"].get<int>(), 0) << p;
+    EXPECT_LE(l["p50"].get<int>(), l["p99"].get<int>()) << p;
+    EXPECT_LE(l["p99"].get<int>(), l["max"].get<int>()) << p;
+    EXPECT_TRUE(t[p].contains("deadline_misses")) << p;
+  }
+  EXPECT_EQ(t["control"]["stages"]["kinematics"]["count"].get<int>(), t["control"]["steps"].get<int>());
+  EXPECT_GT(t["control"]["stages"]["outputs"]["max_us"].get<int>(), 0);
 }
 
 }  // namespace
