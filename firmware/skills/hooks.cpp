@@ -132,7 +132,9 @@ Pose turned_about_z(const Pose& T, double angle) {
 void end_effector_rotation(RelationCarry& carry, const ControlContext& ctx, const tff::ControllerOutput& controller,
                            bool use_omega2, SkillControlOutput& out) {
   Pose T_ee_tf = ctx.T_ee_tf;
-  const bool continuing = ctx.entered && carry.have && ctx.now_us - carry.last_now_us <= static_cast<TimeUs>(1.5e6 * ctx.dt_s);
+  // (A clock that went back is a new run of the partitions, in the emulator's tests: no carry.)
+  const bool continuing = ctx.entered && carry.have && ctx.now_us >= carry.last_now_us &&
+                          ctx.now_us - carry.last_now_us <= static_cast<TimeUs>(1.5e6 * ctx.dt_s);
   if (continuing) {
     T_ee_tf = carry.next_T_ee_tf;
     out.set_relation = true;
@@ -175,7 +177,8 @@ ContourVisionState g_contour_vision;
 /// two vision periods), and cleared otherwise.
 bool continues_previous(TimeUs last_exposure_us, const VisionContext& ctx) {
   const double period_us = ctx.config->vision.rate_hz > 0.0 ? 1e6 / ctx.config->vision.rate_hz : 40'000.0;
-  return last_exposure_us >= 0 && static_cast<double>(ctx.exposure_us - last_exposure_us) <= 2.5 * period_us;
+  return last_exposure_us >= 0 && ctx.exposure_us >= last_exposure_us &&
+         static_cast<double>(ctx.exposure_us - last_exposure_us) <= 2.5 * period_us;
 }
 
 void contour_vision_enter(void* s, const VisionContext& ctx) {
@@ -212,9 +215,19 @@ void contour_control_finish(void* s, const ControlContext& ctx, const tff::Contr
   end_effector_rotation(*static_cast<RelationCarry*>(s), ctx, controller, true, out);
 }
 
+/// Following a contour in contact (contour and corner following): contact must be kept (a
+/// loss longer than 0.5 s trips contact_lost: the book's feedback-only runs lose it for
+/// fractions of a second at most where they recover). Stale vision: the configuration's policy
+/// (hold by default: the contour ahead is unseen).
+void contact_following_limits(const partitions::FirmwareConfig&, const tff::SubtaskSpec&, safety::TaskLimits& limits) {
+  limits.contact.required = true;
+  limits.contact.min_force_n = 2.0;
+  limits.contact.lost_after_us = 500'000;
+}
+
 const SkillHooks kContourFollowing{
     "contour_following", &g_relation, &g_contour_vision, nullptr, nullptr, contour_control_finish,
-    contour_vision_enter, contour_vision_process, skill_event_name};
+    contour_vision_enter, contour_vision_process, skill_event_name, contact_following_limits};
 
 // ---------------- corners (chapter 7) ----------------
 
@@ -387,7 +400,7 @@ void corner_control_finish(void* s, const ControlContext& ctx, const tff::Contro
 
 const SkillHooks kCornerFollowing{
     "corner_following", &g_corner_control, &g_corner_vision, corner_control_enter, corner_control_prepare,
-    corner_control_finish, corner_vision_enter, corner_vision_process, skill_event_name};
+    corner_control_finish, corner_vision_enter, corner_vision_process, skill_event_name, contact_following_limits};
 
 // ---------------- camera positioning (§8.2, SUBTASK 1.8) ----------------
 
