@@ -46,7 +46,7 @@ struct VisionCostTable {
   std::uint32_t per_scan_line_us = 40;    ///< isef_scan: ISEF over one line and its edge search (work = lines)
   std::uint32_t per_kilopixel_us = 60;    ///< relative_area: per 1000 pixels (work = pixels)
   std::uint32_t fits_us = 15;             ///< TLS tangent, corner check
-  std::uint32_t geometry_us = 20;         ///< (6.10)-(6.14), path log append (work 2)
+  std::uint32_t geometry_us = 20;         ///< contour geometry and path log append (work 2)
   std::uint32_t matching_us = 40;         ///< nearest logged entry
   std::uint32_t feedforward_us = 10;      ///< curvature and feedforward
   std::uint32_t logging_us = 20;          ///< publish and log record
