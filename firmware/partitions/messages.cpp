@@ -41,12 +41,50 @@ const char* to_string(StopReason r) {
     case StopReason::skill_failed: return "skill_failed";
     case StopReason::no_program: return "no_program";
     case StopReason::force_sensor_failed: return "force_sensor_failed";
-    case StopReason::force_limit: return "force_limit";
     case StopReason::drives_tripped: return "drives_tripped";
     case StopReason::drives_not_enabled: return "drives_not_enabled";
-    case StopReason::command_invalid: return "command_invalid";
+    case StopReason::safety_trip: return "safety_trip";
   }
   return "unknown_stop_reason";
+}
+
+const char* to_string(EventKind k) {
+  switch (k) {
+    case EventKind::overrun: return "overrun";
+    case EventKind::level_change: return "level_change";
+    case EventKind::safety_trip: return "safety_trip";
+    case EventKind::vision_stale: return "vision_stale";
+    case EventKind::vision_fresh: return "vision_fresh";
+  }
+  return "unknown_event_kind";
+}
+
+int timing_events(std::uint8_t partition, TimeUs t_us, const rt::CycleReport& r, const rt::DegradationEvent& d,
+                  std::uint32_t cycle_budget_us, std::uint32_t worst_stage_us, PartitionEvent (&out)[2]) {
+  int n = 0;
+  PartitionEvent base;
+  base.t_us = t_us;
+  base.partition = partition;
+  base.cycle = r.cycle;
+  base.level = d.level;
+  base.consecutive = d.consecutive_overruns;
+  if (r.overrun) {
+    PartitionEvent& e = out[n++];
+    e = base;
+    e.kind = EventKind::overrun;
+    e.duration_us = r.duration_us;
+    e.budget_us = cycle_budget_us;
+    e.stage_overruns = r.stage_overruns;
+    e.worst_stage = r.worst_stage;
+    e.worst_stage_us = worst_stage_us;
+  }
+  if (d.changed) {
+    PartitionEvent& e = out[n++];
+    e = base;
+    e.kind = EventKind::level_change;
+    e.previous = d.previous;
+  }
+  return n;
 }
 
 const char* to_string(VisionMode m) {

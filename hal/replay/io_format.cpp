@@ -23,6 +23,8 @@ const char* to_string(Op op) {
     case Op::frame_acquire_save: return "frame_acquire_save";
     case Op::frame_finish_save: return "frame_finish_save";
     case Op::frame_stats: return "frame_stats";
+    case Op::stage_cycle_start: return "stage_cycle_start";
+    case Op::stage_end: return "stage_end";
   }
   return "unknown_op";
 }

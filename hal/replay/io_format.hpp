@@ -53,7 +53,7 @@ static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the recorded-I/O codec
 
 namespace visforce::hal::replay {
 
-inline constexpr std::uint32_t kFormatVersion = 1;
+inline constexpr std::uint32_t kFormatVersion = 2;  // 2: the stage clock's stamps
 inline constexpr char kSetupMagic[8] = {'V', 'F', 'P', 'I', 'L', 'S', 'U', '1'};
 inline constexpr char kOutputMagic[8] = {'V', 'F', 'P', 'I', 'L', 'O', 'U', '1'};
 inline constexpr std::uint32_t kGroupMagic = 0x50524756u;   ///< "VGRP" on the wire
@@ -80,6 +80,8 @@ enum class Op : std::uint8_t {
   frame_acquire_save,
   frame_finish_save,
   frame_stats,
+  stage_cycle_start,  ///< StageClock::cycle_start: partition u8, now i64 → stamp i64
+  stage_end,          ///< StageClock::stage_end: partition u8, stage u8, work u32 → stamp i64
 };
 const char* to_string(Op op);
 

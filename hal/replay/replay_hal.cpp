@@ -181,4 +181,21 @@ bool ReplayWatchdog::expired(TimeUs now_us) const {
 
 TimeUs ReplayWatchdog::timeout_us() const { return c_.expect(Op::watchdog_timeout) ? c_.reader().i64() : 0; }
 
+TimeUs ReplayStageClock::cycle_start(PartitionId, TimeUs now_us) {
+  if (!c_.expect(Op::stage_cycle_start)) return now_us;
+  ByteReader& r = c_.reader();
+  r.u8();
+  r.i64();
+  return r.i64();
+}
+
+TimeUs ReplayStageClock::stage_end(PartitionId, std::uint8_t, std::uint32_t) {
+  if (!c_.expect(Op::stage_end)) return c_.t_us();
+  ByteReader& r = c_.reader();
+  r.u8();
+  r.u8();
+  r.u32();
+  return r.i64();
+}
+
 }  // namespace visforce::hal::replay

@@ -15,6 +15,7 @@
 #include "replay/io_format.hpp"
 #include "replay/out_fields.hpp"
 #include "visforce/hal/hal.hpp"
+#include "visforce/hal/stage_clock.hpp"
 
 namespace visforce::hal::replay {
 
@@ -119,7 +120,21 @@ class ReplayWatchdog final : public Watchdog {
   ReplayCursor& c_;
 };
 
-/// The seven devices over one cursor, as the Hal bundle a partition is built with.
+/// The stage monitors' stamps as recorded (the emulator's lockstep clock charged simulated
+/// execution times; replayed, the partitions see the same durations and take the same
+/// degradation decisions).
+class ReplayStageClock final : public StageClock {
+ public:
+  explicit ReplayStageClock(ReplayCursor& c) : c_(c) {}
+  TimeUs cycle_start(PartitionId partition, TimeUs now_us) override;
+  TimeUs stage_end(PartitionId partition, std::uint8_t stage, std::uint32_t work) override;
+
+ private:
+  ReplayCursor& c_;
+};
+
+/// The seven devices and the stage clock over one cursor, as the Hal bundle a partition is
+/// built with.
 class ReplayHal {
  public:
   // Out of line, so that host code built with RTTI (UBSan's vptr check) never touches the
@@ -141,7 +156,8 @@ class ReplayHal {
   ReplayDigitalIo io_{cursor_};
   ReplayFrameGrabber frames_{cursor_};
   ReplayWatchdog watchdog_{cursor_};
-  Hal hal_{clock_, can_, analog_, encoders_, io_, frames_, watchdog_};
+  ReplayStageClock stages_{cursor_};
+  Hal hal_{clock_, can_, analog_, encoders_, io_, frames_, watchdog_, &stages_};
 };
 
 }  // namespace visforce::hal::replay

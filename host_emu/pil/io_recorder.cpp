@@ -6,6 +6,7 @@
 
 #include "replay/replay_rig.hpp"
 #include "skills/registry.hpp"
+#include "visforce/hal/stage_clock.hpp"
 
 namespace visforce::emu::pil {
 
@@ -240,6 +241,37 @@ class RecFrameGrabber final : public hal::FrameGrabber {
   RecordStream& s_;
 };
 
+// The stage monitors' stamps: the emulator's lockstep stage clock when the bundle has one,
+// else stamps from the (unrecorded) inner clock, so that a replay always answers stage calls
+// from the recording.
+class RecStageClock final : public hal::StageClock {
+ public:
+  RecStageClock(hal::Hal& inner, RecordStream& s)
+      : fallback_(inner.clock), inner_(inner.stage_clock != nullptr ? *inner.stage_clock : fallback_), s_(s) {}
+  TimeUs cycle_start(hal::PartitionId partition, TimeUs now_us) override {
+    const TimeUs t = inner_.cycle_start(partition, now_us);
+    ByteWriter& w = s_.call(Op::stage_cycle_start);
+    w.u8(static_cast<std::uint8_t>(partition));
+    w.i64(now_us);
+    w.i64(t);
+    return t;
+  }
+  TimeUs stage_end(hal::PartitionId partition, std::uint8_t stage, std::uint32_t work) override {
+    const TimeUs t = inner_.stage_end(partition, stage, work);
+    ByteWriter& w = s_.call(Op::stage_end);
+    w.u8(static_cast<std::uint8_t>(partition));
+    w.u8(stage);
+    w.u32(work);
+    w.i64(t);
+    return t;
+  }
+
+ private:
+  hal::ClockStageClock fallback_;
+  hal::StageClock& inner_;
+  RecordStream& s_;
+};
+
 class RecWatchdog final : public hal::Watchdog {
  public:
   RecWatchdog(hal::Watchdog& inner, RecordStream& s) : inner_(inner), s_(s) {}
@@ -276,7 +308,8 @@ class RecordingBundle {
         io_(inner.digital_io, s),
         frames_(inner.frame_grabber, s),
         watchdog_(inner.watchdog, s),
-        hal_{clock_, can_, analog_, encoders_, io_, frames_, watchdog_} {}
+        stages_(inner, s),
+        hal_{clock_, can_, analog_, encoders_, io_, frames_, watchdog_, &stages_} {}
   hal::Hal& hal() { return hal_; }
 
  private:
@@ -287,6 +320,7 @@ class RecordingBundle {
   RecDigitalIo io_;
   RecFrameGrabber frames_;
   RecWatchdog watchdog_;
+  RecStageClock stages_;
   hal::Hal hal_;
 };
 

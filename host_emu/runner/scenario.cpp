@@ -8,6 +8,7 @@
 
 #include <toml++/toml.h>
 
+#include "rt/stage_monitor.hpp"
 #include "runner/skill_settings.hpp"
 
 namespace visforce::emu {
@@ -456,6 +457,28 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   r.integer("firmware.max_missing_samples", f.max_missing_samples);
   r.number("firmware.max_feature_age_ms", f.max_feature_age_ms);
   r.number("firmware.startup_timeout_s", f.startup_timeout_s);
+  r.string("firmware.safety.vision_stale", f.vision_stale);
+  if (f.vision_stale != "hold" && f.vision_stale != "slow_down" && f.vision_stale != "stop") {
+    r.fail("firmware.safety.vision_stale", "expected hold, slow_down or stop");
+  }
+  r.number("firmware.safety.vision_slow_scale", f.vision_slow_scale);
+  if (!(f.vision_slow_scale > 0.0 && f.vision_slow_scale <= 1.0)) r.fail("firmware.safety.vision_slow_scale", "must be in (0, 1]");
+  r.number("firmware.safety.vision_stop_age_s", f.vision_stop_age_s);
+  r.number("firmware.safety.contact_lost_s", f.contact_lost_s);
+  r.number("firmware.safety.max_ft_age_ms", f.max_ft_age_ms);
+  if (!(f.max_ft_age_ms > 0.0)) r.fail("firmware.safety.max_ft_age_ms", "must be > 0");
+  r.integer("firmware.timing.degrade_after", f.degrade_after);
+  r.integer("firmware.timing.stop_after", f.stop_after);
+  r.integer("firmware.timing.recover_after", f.recover_after);
+  r.number("firmware.timing.degraded_speed_scale", f.degraded_speed_scale);
+  {
+    rt::DegradationConfig d;
+    d.degrade_after = static_cast<std::uint16_t>(std::clamp(f.degrade_after, 0, 65535));
+    d.stop_after = static_cast<std::uint16_t>(std::clamp(f.stop_after, 0, 65535));
+    d.recover_after = static_cast<std::uint16_t>(std::clamp(f.recover_after, 0, 65535));
+    d.degraded_speed_scale = f.degraded_speed_scale;
+    if (!d.valid()) r.fail("firmware.timing", "degrade_after must be below stop_after and degraded_speed_scale in (0, 1]");
+  }
   r.number("firmware.vision.rate_hz", f.vision_rate_hz);
   r.integer("firmware.vision.n_lines", f.n_lines);
   r.integer("firmware.vision.line_spacing", f.line_spacing);
@@ -495,6 +518,24 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
     r.fail("firmware.vision.polarity", "expected dark_to_bright, bright_to_dark or either");
   }
   if (f.object_side != "left" && f.object_side != "right") r.fail("firmware.vision.object_side", "expected left or right");
+
+  // [timing.inject]: per-stage injected execution time, keyed by the budgets' stage names.
+  const auto read_injection = [&r](const char* partition, const auto& budget, auto& out) {
+    for (const rt::StageBudget& stage : budget.stages) {
+      const std::string key = std::string("timing.inject.") + partition + "." + stage.name + "_us";
+      if (!r.has(key)) continue;
+      double us = 0.0;
+      r.number(key, us);
+      if (!(us >= 0.0 && us <= 1e7)) r.fail(key, "must be in [0, 10 000 000] us");
+      out.emplace_back(stage.name, us);
+    }
+  };
+  read_injection("control", rt::kControlBudget, s.timing.control_us);
+  read_injection("vision", rt::kVisionBudget, s.timing.vision_us);
+  r.number("timing.inject.from_s", s.timing.from_s);
+  r.number("timing.inject.to_s", s.timing.to_s);
+  if (!(s.timing.from_s >= 0.0)) r.fail("timing.inject.from_s", "must be >= 0");
+  if (std::isfinite(s.timing.to_s) && !(s.timing.to_s > s.timing.from_s)) r.fail("timing.inject.to_s", "must be after from_s");
 
   r.string("task.program", s.task.program);
   r.string("task.main", s.task.main);

@@ -24,7 +24,9 @@ inline std::string source_dir() {
   return s != nullptr ? s : ".";
 }
 
+/// A shipped scenario by name, or a test fixture by its path from the source root (*.toml).
 inline std::string scenario_path(const std::string& name) {
+  if (name.size() > 5 && name.compare(name.size() - 5, 5, ".toml") == 0) return source_dir() + "/" + name;
   return source_dir() + "/host_emu/scenarios/" + name + ".toml";
 }
 
