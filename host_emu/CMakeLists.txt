@@ -4,4 +4,5 @@
 # visforce::emu.
 add_subdirectory(plant)
 add_subdirectory(sensors)
+add_subdirectory(faults)
 add_subdirectory(runner)

@@ -4,6 +4,8 @@
 // injects the same faults on every machine (std:: distributions are not portable; this is).
 
 #include <cstdint>
+#include <limits>
+#include <string>
 
 #include "visforce/hal/can_frame.hpp"
 #include "visforce/hal/clock.hpp"
@@ -23,7 +25,38 @@ struct CanFaultConfig {
 };
 
 /// What the fault injector decided for one frame.
-enum class FrameFate : std::uint8_t { deliver, drop, delay, corrupt };
+enum class FrameFate : std::uint8_t { deliver, drop, delay, corrupt, wrong_id };
+
+/// A fault of the emulator's fault injection (host_emu/faults, docs/emulator.md): one kind,
+/// active in a time window, optionally limited to the frames of one sender, counting what it
+/// did. Rules are evaluated in the order they were added, after CanFaultConfig; the first rule
+/// that hits decides the frame's fate.
+struct CanFaultRule {
+  enum class Kind : std::uint8_t {
+    drop,      ///< frames lost with probability `rate` (receivers get nothing)
+    burst,     ///< `burst_frames` consecutive frames lost from `from_us`, again every `burst_period_us`
+    delay,     ///< frames delivered `delay_us` late with probability `rate`
+    corrupt,   ///< frames destroyed on the wire with probability `rate` (CRC error frames)
+    wrong_id,  ///< frames go out on `wrong_id` instead of their own id with probability `rate`
+  };
+  Kind kind = Kind::drop;
+  double rate = 1.0;
+  TimeUs from_us = 0;
+  TimeUs to_us = std::numeric_limits<TimeUs>::max();  ///< exclusive
+  std::uint64_t max_count = 0;     ///< stop after this many frames (0: no limit)
+  TimeUs delay_us = 0;             ///< delay
+  std::uint32_t burst_frames = 0;  ///< burst
+  TimeUs burst_period_us = 0;      ///< burst: 0 = one burst
+  std::uint32_t wrong_id = 0;      ///< wrong_id: the id the frames carry instead
+  std::string sender;              ///< only frames sent by the node of this name ("" = any)
+
+  // State, kept by the bus.
+  std::uint64_t injected = 0;      ///< frames this rule dropped, delayed, corrupted or re-addressed
+  std::uint32_t burst_left = 0;
+  TimeUs next_burst_us = -1;       ///< -1: not started
+
+  bool active_at(TimeUs t) const { return t >= from_us && t < to_us && (max_count == 0 || injected < max_count); }
+};
 
 /// SplitMix64: tiny, fast, identical everywhere.
 class FaultRng {

@@ -107,13 +107,21 @@ void InProcessCanBus::Node::set_counters(int tec, int rec, TimeUs t_us) {
 
 // ---- Bus ----
 
-InProcessCanBus::InProcessCanBus(Config config) : config_(std::move(config)), rng_(config_.seed) {
+InProcessCanBus::InProcessCanBus(Config config)
+    : config_(std::move(config)), rng_(config_.seed), rule_rng_(config_.seed ^ 0xC0FFEE5EEDull) {
   if (config_.bitrate == 0) throw std::invalid_argument("InProcessCanBus: bit rate must be positive");
 }
 
 InProcessCanBus::Node& InProcessCanBus::attach(std::string name) {
   nodes_.push_back(std::unique_ptr<Node>(new Node(*this, std::move(name))));
   return *nodes_.back();
+}
+
+InProcessCanBus::Node* InProcessCanBus::find_node(const std::string& name) {
+  for (auto& n : nodes_) {
+    if (n->name() == name) return n.get();
+  }
+  return nullptr;
 }
 
 std::uint32_t InProcessCanBus::frame_bits(const CanFrame& f) {
@@ -167,6 +175,62 @@ void InProcessCanBus::restart(Node& n) {
   n.stats_.tx_error_counter = 0;
   n.stats_.rx_error_counter = 0;
   schedule(now_, state_error_frame(now_, 0, 0, false, true), nullptr, &n);
+}
+
+void InProcessCanBus::schedule_bus_off(Node& node, TimeUs at_us, TimeUs duration_us) {
+  bus_offs_.push_back(ScheduledBusOff{&node, at_us, duration_us, false});
+}
+
+void InProcessCanBus::scheduled_bus_offs_until(TimeUs t_us) {
+  for (ScheduledBusOff& b : bus_offs_) {
+    if (b.done || b.at_us > t_us) continue;
+    b.done = true;
+    if (b.node->bus_off_) continue;
+    ++bus_offs_injected_;
+    const TimeUs saved = now_;
+    now_ = std::max(b.at_us, now_);
+    force_bus_off(*b.node, b.duration_us);
+    now_ = saved;
+  }
+}
+
+std::size_t InProcessCanBus::add_fault_rule(const CanFaultRule& rule) {
+  rules_.push_back(rule);
+  return rules_.size() - 1;
+}
+
+FrameFate InProcessCanBus::rule_fate(CanFrame& f, const Node& sender, TimeUs start_us, TimeUs& extra_delay_us) {
+  for (CanFaultRule& r : rules_) {
+    // One draw per rule and frame, whatever happens, so that the sequence does not depend on
+    // the rates or the windows of the other rules.
+    const double u = rule_rng_.uniform();
+    if (!r.active_at(start_us) || (!r.sender.empty() && r.sender != sender.name())) continue;
+    using K = CanFaultRule::Kind;
+    if (r.kind == K::burst) {
+      if (r.next_burst_us < 0) r.next_burst_us = r.from_us;
+      if (r.burst_left == 0 && start_us >= r.next_burst_us) {
+        r.burst_left = r.burst_frames;
+        r.next_burst_us = r.burst_period_us > 0 ? r.next_burst_us + r.burst_period_us : std::numeric_limits<TimeUs>::max();
+        while (r.next_burst_us <= start_us) r.next_burst_us += r.burst_period_us;
+      }
+      if (r.burst_left == 0) continue;
+      --r.burst_left;
+      ++r.injected;
+      return FrameFate::drop;
+    }
+    if (!(u < r.rate)) continue;
+    ++r.injected;
+    switch (r.kind) {
+      case K::drop: return FrameFate::drop;
+      case K::corrupt: return FrameFate::corrupt;
+      case K::delay: extra_delay_us = r.delay_us; return FrameFate::delay;
+      case K::wrong_id:
+        f.can_id = (r.wrong_id & kCanEffMask) | (r.wrong_id > kCanSffMask ? kCanEffFlag : 0u) | (f.can_id & kCanRtrFlag);
+        return FrameFate::wrong_id;
+      case K::burst: break;
+    }
+  }
+  return FrameFate::deliver;
 }
 
 void InProcessCanBus::recover_until(TimeUs t_us) {
@@ -231,7 +295,7 @@ void InProcessCanBus::transmit_until(TimeUs t_us) {
         best = key;
       }
     }
-    const CanFrame f = winner->tx_.front().frame;
+    CanFrame f = winner->tx_.front().frame;
     winner->tx_.pop_front();
     const auto bits = static_cast<TimeUs>(frame_bits(f));
     const TimeUs duration = (bits * 1'000'000 + config_.bitrate - 1) / config_.bitrate;
@@ -239,7 +303,9 @@ void InProcessCanBus::transmit_until(TimeUs t_us) {
     wire_free_us_ = end;
     ++frames_on_wire_;
 
-    const FrameFate fate = rng_.fate(config_.faults, f);
+    FrameFate fate = rng_.fate(config_.faults, f);
+    TimeUs extra = fate == FrameFate::delay ? config_.faults.delay_us : 0;
+    if (fate == FrameFate::deliver && !rules_.empty() && !f.is_error()) fate = rule_fate(f, *winner, start, extra);
     if (fate == FrameFate::corrupt) {
       // Every receiver flags the CRC error; the frame is lost (no retransmission modelled).
       ++winner->stats_.bus_errors;
@@ -269,7 +335,6 @@ void InProcessCanBus::transmit_until(TimeUs t_us) {
       tap_(stamped, *winner);
     }
     if (fate == FrameFate::drop) continue;
-    const TimeUs extra = fate == FrameFate::delay ? config_.faults.delay_us : 0;
     schedule(end + config_.latency_us + extra, f, winner, nullptr);
   }
 }
@@ -282,11 +347,13 @@ void InProcessCanBus::advance_to(TimeUs t_us) {
     if (!next || *next > t_us) break;
     const TimeUs t = std::max(*next, now_);
     now_ = t;
+    scheduled_bus_offs_until(t);
     recover_until(t);
     transmit_until(t);
     deliver_until(t);
   }
   now_ = t_us;
+  scheduled_bus_offs_until(t_us);
   recover_until(t_us);
   transmit_until(t_us);
   deliver_until(t_us);
@@ -303,6 +370,9 @@ std::optional<TimeUs> InProcessCanBus::next_event_us() const {
       consider(std::max({wire_free_us_, n->tx_.front().enqueued_us, now_}));
     }
     if (n->bus_off_ && n->restart_at_us_ != 0) consider(n->restart_at_us_);
+  }
+  for (const ScheduledBusOff& b : bus_offs_) {
+    if (!b.done) consider(std::max(b.at_us, now_));
   }
   return best;
 }

@@ -17,7 +17,10 @@
 //    them by 1. Warning at 96, passive at 128, bus-off above 255. State changes are reported to
 //    the node as Linux-style error frames.
 //  - Fault injection (CanFaultConfig) draws from a seeded FaultRng: drop, delay, corrupt; and
-//    force_bus_off() takes a node off the bus for a while.
+//    force_bus_off() takes a node off the bus for a while. The emulator's fault injection adds
+//    windowed rules (CanFaultRule: drop, burst, delay, corrupt, wrong id; a second seeded
+//    generator, so that rules do not change the draws of CanFaultConfig) and bus-offs at a given
+//    time (schedule_bus_off).
 //
 // Not thread-safe: one thread drives the bus and all its nodes.
 
@@ -91,6 +94,8 @@ class InProcessCanBus {
 
   /// Adds a node; the reference stays valid for the bus's lifetime.
   Node& attach(std::string name);
+  /// The node attached under `name` (the first, when several share it), or nullptr.
+  Node* find_node(const std::string& name);
 
   /// Runs the bus up to time `t_us`: transmissions, deliveries, recoveries. Never goes back.
   void advance_to(TimeUs t_us);
@@ -104,6 +109,15 @@ class InProcessCanBus {
   void force_bus_off(Node& node, TimeUs duration_us);
   /// Manual recovery from bus-off (Linux: `ip link set canX type can restart`).
   void restart(Node& node);
+  /// Takes `node` off the bus at `at_us` (as force_bus_off then) for `duration_us` (0: until
+  /// restart()). Counted in bus_offs_injected().
+  void schedule_bus_off(Node& node, TimeUs at_us, TimeUs duration_us);
+  std::uint64_t bus_offs_injected() const { return bus_offs_injected_; }
+
+  /// Adds a windowed fault rule (can_faults.hpp); returns its index.
+  std::size_t add_fault_rule(const CanFaultRule& rule);
+  const CanFaultRule& fault_rule(std::size_t index) const { return rules_.at(index); }
+  std::size_t fault_rule_count() const { return rules_.size(); }
 
   /// Called for every frame that completed on the wire (and every error frame the bus generates
   /// for a corrupted frame), in wire order, stamped with its end-of-frame time.
@@ -127,11 +141,24 @@ class InProcessCanBus {
   void recover_until(TimeUs t_us);
   void schedule(TimeUs at_us, const CanFrame& f, const Node* sender, Node* target);
   void go_bus_off(Node& n, TimeUs t_us, TimeUs duration_us);
+  void scheduled_bus_offs_until(TimeUs t_us);
+  FrameFate rule_fate(CanFrame& f, const Node& sender, TimeUs start_us, TimeUs& extra_delay_us);
+
+  struct ScheduledBusOff {
+    Node* node;
+    TimeUs at_us;
+    TimeUs duration_us;
+    bool done;
+  };
 
   Config config_;
   std::vector<std::unique_ptr<Node>> nodes_;
   std::multimap<TimeUs, Delivery> deliveries_;  // multimap keeps insertion order for equal times
   FaultRng rng_;
+  FaultRng rule_rng_;
+  std::vector<CanFaultRule> rules_;
+  std::vector<ScheduledBusOff> bus_offs_;
+  std::uint64_t bus_offs_injected_ = 0;
   Tap tap_;
   TimeUs now_ = 0;
   TimeUs wire_free_us_ = 0;

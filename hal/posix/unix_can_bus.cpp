@@ -285,6 +285,7 @@ HalStatus UnixCanPort::receive(CanFrame& out) {
         delayed_.insert(it, h);
         continue;
       }
+      case FrameFate::wrong_id:  // only the in-process bus's rules re-address frames
       case FrameFate::deliver: break;
     }
     out = f;

@@ -241,6 +241,7 @@ FirmwareSetup make_firmware_setup(const Scenario& s, const ImageWindow& window, 
   }
 
   f.devices.drives.signs = cal.robot.hardware_signs;
+  f.devices.schunk.stuck_gauge_cycles = static_cast<std::uint16_t>(s.firmware.stuck_gauge_cycles);
   return f;
 }
 

@@ -1,6 +1,7 @@
 // visforce-emu: the host emulator's command line (docs/user-guide.md).
 //
 //   visforce-emu run SCENARIO.toml --out DIR [--realtime] [--seed N] [--set key=value ...]
+//                    [--fault KIND[:ARGS][@FROM[-TO]] ...]
 //   visforce-emu check SCENARIO.toml [--set key=value ...]
 //
 // Exit status: 0 when the run finished and wrote its outputs (whatever the task's outcome,
@@ -13,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "faults/fault_spec.hpp"
 #include "runner/firmware_setup.hpp"
 #include "runner/run.hpp"
 #include "runner/scenario.hpp"
@@ -50,7 +52,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string scenario, out;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, faults;
   bool realtime = false, no_plots = false, quiet = false;
   std::uint64_t seed = 0;
   std::uint32_t extra_control = 0, extra_vision = 0;
@@ -60,6 +62,9 @@ int main(int argc, char** argv) {
   run->add_flag("--realtime", realtime, "partitions on periodic threads at their rates (default: lockstep, simulated time)");
   CLI::Option* seed_opt = run->add_option("--seed", seed, "random seed (camera and force noise, CAN faults); default: scenario.seed");
   run->add_option("--set", sets, "override any scenario value: key=value (TOML value); task.<axis>.<field>=v edits the main subtask");
+  run->add_option("--fault", faults,
+                  "inject a fault: KIND[:ARGS][@FROM[-TO]], e.g. can_drop:0.05, ft_stuck@3, cam_black@4-6, "
+                  "overload:control.force=300@2-4 (docs/user-guide.md, Faults); repeatable");
   run->add_flag("--no-plots", no_plots, "do not run the plot script");
   run->add_flag("--quiet", quiet, "no progress line");
   run->add_option("--extra-control-us", extra_control, "lockstep: extra execution time charged to every control step");
@@ -78,7 +83,13 @@ int main(int argc, char** argv) {
   }
   try {
     if (*chk) return check(check_scenario, check_sets);
-    const visforce::emu::Scenario s = visforce::emu::load_scenario(scenario, sets);
+    std::vector<std::string> overrides;
+    for (const std::string& f : faults) {
+      const std::vector<std::string> o = visforce::emu::fault_overrides(f);
+      overrides.insert(overrides.end(), o.begin(), o.end());
+    }
+    overrides.insert(overrides.end(), sets.begin(), sets.end());
+    const visforce::emu::Scenario s = visforce::emu::load_scenario(scenario, overrides);
     visforce::emu::RunOptions opt;
     opt.out_dir = out;
     opt.realtime = realtime;
@@ -99,6 +110,9 @@ int main(int argc, char** argv) {
     }
     std::printf("\n  outputs in %s\n", out.c_str());
     return 0;
+  } catch (const visforce::emu::FaultError& e) {
+    std::fprintf(stderr, "visforce-emu: %s\n", e.what());
+    return 2;
   } catch (const visforce::emu::ScenarioError& e) {
     std::fprintf(stderr, "visforce-emu: %s\n", e.what());
     return 2;

@@ -77,6 +77,7 @@ class Emulation {
     apply_skill_settings(s.firmware.skills, s.file);
     world_ = std::make_unique<World>(s, q0_);
     dev_ = std::make_unique<EmuDevices>(s, *world_);
+    world_->faults().attach(dev_->bus(), "firmware", dev_->sensor_node(), "schunk");
     setup_ = make_firmware_setup(s, world_->window(), start_contour_depth(s, *world_));
     ch_ = std::make_unique<partitions::Channels>();
     control_ = std::make_unique<partitions::ControlPartition>(dev_->hal(), *ch_, setup_.config, setup_.devices);
@@ -166,8 +167,10 @@ class Emulation {
     }
     const ImageWindow& w = world_->window();
     if (c.complete_k < c.render_k && exposure(c.complete_k) + grab_us_ <= t) {
-      dev_->frames().complete_grab(exposure(c.complete_k), static_cast<std::uint16_t>(w.width),
-                                   static_cast<std::uint16_t>(w.height), static_cast<std::uint32_t>(w.width));
+      if (!world_->faults().camera().drop_frame(exposure(c.complete_k))) {  // cam_drop: the grabber loses it
+        dev_->frames().complete_grab(exposure(c.complete_k), static_cast<std::uint16_t>(w.width),
+                                     static_cast<std::uint16_t>(w.height), static_cast<std::uint32_t>(w.width));
+      }
       ++c.complete_k;
     }
     if (c.render_k == c.complete_k && exposure(c.render_k) + (interlaced ? field_half_us_ : 0) <= t) {
@@ -480,6 +483,7 @@ class Emulation {
                 {"sensor_samples", ds.samples},
                 {"sensor_faults", ds.faults()}};
     j["log"] = {{"records_dropped", st.dropped}, {"control_records", st.control_records}, {"vision_records", st.vision_records}};
+    j["faults"] = world_->faults().summary();
     out.summary = j;
     return out;
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -295,6 +296,37 @@ void set_value(toml::table& root, const std::string& key, const std::string& val
   t->insert_or_assign(parts.back(), *parsed.get("v"));
 }
 
+// [faults.KIND]: parameters and the window (from_s, to_s), checked against fault_kinds().
+FaultsSpec read_faults(const toml::table& t, const Reader& r) {
+  FaultsSpec out;
+  for (auto&& [k, v] : t) {
+    const std::string kind(k.str());
+    const std::string key = "faults." + kind;
+    const toml::table* ft = v.as_table();
+    if (ft == nullptr) r.fail(key, "expected a table of the fault's parameters (docs/user-guide.md, Faults)");
+    std::map<std::string, double> params;
+    double from_s = 0.0, to_s = kFaultForever;
+    for (auto&& [pk, pv] : *ft) {
+      const std::string name(pk.str());
+      const auto value = pv.value<double>();
+      if (!value) r.fail(key + "." + name, "expected a number");
+      if (name == "from_s") {
+        from_s = *value;
+      } else if (name == "to_s") {
+        to_s = *value;
+      } else {
+        params[name] = *value;
+      }
+    }
+    try {
+      out.faults.push_back(make_fault(kind, params, from_s, to_s));
+    } catch (const FaultError& e) {
+      r.fail(key, e.what());
+    }
+  }
+  return out;
+}
+
 bool is_task_override(const std::string& key) {
   const std::vector<std::string> parts = split_key(key);
   if (parts.size() < 2 || parts[0] != "task") return false;
@@ -454,6 +486,8 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   r.number("firmware.force_limit_n", f.force_limit_n);
   r.number("firmware.moment_limit_nmm", f.moment_limit_nmm);
   r.integer("firmware.max_missing_samples", f.max_missing_samples);
+  r.integer("firmware.stuck_gauge_cycles", f.stuck_gauge_cycles);
+  if (f.stuck_gauge_cycles < 0 || f.stuck_gauge_cycles > 65535) r.fail("firmware.stuck_gauge_cycles", "must be 0..65535");
   r.number("firmware.max_feature_age_ms", f.max_feature_age_ms);
   r.number("firmware.startup_timeout_s", f.startup_timeout_s);
   r.number("firmware.vision.rate_hz", f.vision_rate_hz);
@@ -511,6 +545,7 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
     }
   }
   if (s.task.program.empty()) r.fail("task.program", "missing");
+  if (const toml::table* faults = r.table("faults")) s.faults = read_faults(*faults, r);
   r.check_all_read();
   return s;
 }

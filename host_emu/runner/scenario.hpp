@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/frames.hpp"
+#include "faults/fault_spec.hpp"
 #include "kuka361/scaling.hpp"
 #include "plant/contact.hpp"
 #include "plant/joint_servo.hpp"
@@ -112,6 +113,11 @@ struct FirmwareSpec {
   double force_limit_n = 200.0;
   double moment_limit_nmm = 20000.0;
   int max_missing_samples = 5;
+  /// The SCHUNK driver's stuck-gauge check (DriverConfig::stuck_gauge_cycles): a gauge
+  /// unchanged for this many replies while others moved; 0 disables it. With the sensor's
+  /// noise (3.5 N peak to peak against 0.35 N resolution) a working gauge never holds still
+  /// for 0.2 s.
+  int stuck_gauge_cycles = 20;
   double max_feature_age_ms = 200.0;
   double startup_timeout_s = 2.0;
   // vision
@@ -171,6 +177,8 @@ struct Scenario {
   Calibration calib;  ///< what the firmware is told; every key defaults to the truth
   FirmwareSpec firmware;
   TaskSection task;
+  /// [faults]: the faults the emulator injects (host_emu/faults; `--fault` adds to it).
+  FaultsSpec faults;
   /// `--set task.<axis>.<field>=value` and `task.until...`: edits of the main subtask's spec,
   /// applied after the program is parsed (firmware_setup.hpp).
   std::vector<std::pair<std::string, std::string>> task_overrides;

@@ -36,7 +36,8 @@ World::World(const Scenario& s, const JointVec& q0)
       T_ee_tool_(s.tool.T_ee_tcp()),
       T_ee_cam_(s.tool.T_ee_tcp() * s.camera.T_tool_cam()),
       T_ee_fs_(s.sensor.T_ee_fs()),
-      T_abs_wp_(s.workpiece.T_abs_wp()) {
+      T_abs_wp_(s.workpiece.T_abs_wp()),
+      faults_(std::make_unique<FaultInjector>(s.faults, s.runner.seed)) {
   step_s_ = 1.0 / s.runner.physics_rate_hz;
   workpiece_ = make_workpiece(s.workpiece);
   if (workpiece_) {
@@ -86,6 +87,7 @@ void World::advance_to(TimeUs t_us) {
   }
   state_.t_us = t_us;
   state_.q_motor = servo_.q_motor();
+  faults_->encoders().apply(t_us, state_.q_motor, false);
 }
 
 void World::update_state() {
@@ -93,6 +95,7 @@ void World::update_state() {
   w.t_us = servo_time_us_;
   w.q_link = servo_.q();
   w.q_motor = servo_.q_motor();
+  faults_->encoders().apply(w.t_us, w.q_motor, true);  // counted once per physics step
   w.qd = servo_.qd_link();
   w.powered = powered_;
   w.T_abs_ee = robot_.fk(w.q_link);
@@ -132,6 +135,7 @@ void World::render(std::uint8_t* out, std::ptrdiff_t stride, const Pose& first, 
   } else {
     renderer_->render(*scene_, second, window_, out, stride, tool);
   }
+  faults_->camera().apply(state_.t_us, out, window_.width, window_.height, stride);
 }
 
 double World::path_error_mm(const Vec3& p_abs) const {

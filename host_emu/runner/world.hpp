@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "core/frames.hpp"
+#include "faults/fault_injector.hpp"
 #include "plant/contact.hpp"
 #include "plant/joint_servo.hpp"
 #include "plant/workpieces.hpp"
@@ -60,6 +61,11 @@ class World {
   void render(std::uint8_t* out, std::ptrdiff_t stride, const Pose& T_abs_cam_first,
               const Pose& T_abs_cam_second, bool interlaced);
 
+  /// The run's fault injection (the camera and encoder faults act here; the runner attaches
+  /// the CAN bus and the sensor node).
+  FaultInjector& faults() { return *faults_; }
+  const FaultInjector& faults() const { return *faults_; }
+
   const Workpiece* workpiece() const { return workpiece_ ? &*workpiece_ : nullptr; }
   const DoorSurface* door() const { return door_ ? &*door_ : nullptr; }
   const Pose& T_abs_wp() const { return T_abs_wp_; }
@@ -87,6 +93,7 @@ class World {
   ImageWindow window_{};
   std::unique_ptr<RenderScene> scene_;
   std::unique_ptr<CameraRenderer> renderer_;
+  std::unique_ptr<FaultInjector> faults_;
   ToolDisc tool_disc_{};
   JointVec command_ = JointVec::Zero();
   bool powered_ = false;

@@ -81,6 +81,13 @@ std::array<std::int16_t, 6> SchunkNode::gauges_for(const Wrench& W_fs) const {
   return out;
 }
 
+std::array<double, 6> SchunkNode::gauge_delta_for(const Wrench& dW_fs) const {
+  const Vec6 sg = inverse_ * unit_scale_.cwiseProduct(dW_fs);
+  std::array<double, 6> out{};
+  for (std::size_t i = 0; i < 6; ++i) out[i] = sg(static_cast<int>(i));
+  return out;
+}
+
 std::uint16_t SchunkNode::status_word() const {
   std::uint16_t s = faults_.status_bits;
   if (!config_.calibrations[active_].present) s |= sk::kStatusBadActiveCalibration;
@@ -211,6 +218,7 @@ void SchunkNode::send_gauges(TimeUs now, bool delayed) {
   std::array<double, 6> sg{};
   for (std::size_t i = 0; i < 6; ++i) sg[i] = sgv(static_cast<int>(i)) + config_.gauge_offsets[i];
   if (noise_) noise_(now, sg);
+  if (gauge_fault_) gauge_fault_(now, sg);
   sk::GaugeReading reading;
   const double rail = config_.gauge_rail;
   for (std::size_t i = 0; i < 6; ++i) {

@@ -95,6 +95,11 @@ class SchunkNode {
 
   SchunkFaults& faults() { return faults_; }
   void set_gauge_noise(GaugeNoise noise) { noise_ = std::move(noise); }
+  /// The emulator's fault injection (host_emu/faults): edits the gauge counts of each gauge
+  /// reply after the noise, before rounding and clipping at the rail.
+  void set_gauge_fault(GaugeNoise fault) { gauge_fault_ = std::move(fault); }
+  /// The gauge counts a load adds (the active calibration's inverse; no offsets, no rounding).
+  std::array<double, 6> gauge_delta_for(const Wrench& dW_fs) const;
 
   /// The gauge counts the sensor reports for a load (offsets, calibration, clipping; no noise).
   std::array<std::int16_t, 6> gauges_for(const Wrench& W_fs) const;
@@ -127,6 +132,7 @@ class SchunkNode {
   Wrench wrench_ = Wrench::Zero();
   SchunkFaults faults_{};
   GaugeNoise noise_;
+  GaugeNoise gauge_fault_;
   std::deque<Pending> pending_;  // sorted by due time
   Mat6 inverse_ = Mat6::Zero();  // C⁻¹ of the active calibration
   Vec6 unit_scale_ = Vec6::Zero();  // N, N·mm → sensor counts (counts per unit / unit size)
