@@ -11,6 +11,7 @@ add_subdirectory(tools)
 add_subdirectory(timing)
 add_subdirectory(fuzz)
 add_subdirectory(scenario)
+add_subdirectory(fault)
 
 # The skills' scenario tests (test/scenario/skill_scenarios.cmake): `visforce-emu run` + checks.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenario/skill_scenarios.cmake)

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
@@ -27,16 +28,33 @@ std::atomic<unsigned> g_node_counter{0};
   throw std::system_error(errno, std::generic_category(), what);
 }
 
-// Creates `dir` (mode 0700) if needed and checks that it is a private directory of this user.
+std::string octal_mode(mode_t m) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "%04o", static_cast<unsigned>(m & 07777));
+  return buf;
+}
+
+// Creates `dir` (mode 0700 whatever the umask) if needed and checks that it is a private
+// directory of this user: not a symlink, owned by us, no access for group or others, full
+// access for us. An existing directory with looser permissions is refused, not repaired: someone
+// else may already have a socket in it.
 void ensure_private_dir(const std::string& dir) {
-  if (::mkdir(dir.c_str(), 0700) != 0 && errno != EEXIST) throw_errno("cannot create bus directory " + dir);
+  if (::mkdir(dir.c_str(), 0700) == 0) {
+    // The umask may have taken bits away (never added any): set exactly 0700 on what we created.
+    if (::chmod(dir.c_str(), 0700) != 0) throw_errno("cannot set mode 0700 on bus directory " + dir);
+  } else if (errno != EEXIST) {
+    throw_errno("cannot create bus directory " + dir);
+  }
   struct stat st {};
   if (::lstat(dir.c_str(), &st) != 0) throw_errno("cannot inspect bus directory " + dir);
   if (!S_ISDIR(st.st_mode)) throw std::runtime_error("bus directory " + dir + " is not a directory (a symlink?)");
   if (st.st_uid != ::getuid()) throw std::runtime_error("bus directory " + dir + " belongs to another user");
   if ((st.st_mode & 077) != 0) {
-    throw std::runtime_error("bus directory " + dir + " is accessible to other users (mode " +
-                             std::to_string(st.st_mode & 0777) + " octal-decimal); expected 0700");
+    throw std::runtime_error("bus directory " + dir + " is accessible to other users (mode " + octal_mode(st.st_mode) +
+                             "); expected 0700: remove it or chmod 0700 it after checking its contents");
+  }
+  if ((st.st_mode & 0700) != 0700) {
+    throw std::runtime_error("bus directory " + dir + " has mode " + octal_mode(st.st_mode) + "; expected 0700");
   }
 }
 
@@ -88,7 +106,13 @@ UnixCanPort::UnixCanPort(const std::string& bus, UnixCanOptions options)
     errno = e;
     throw_errno("cannot bind " + path_);
   }
-  ::chmod(path_.c_str(), 0600);
+  if (::chmod(path_.c_str(), 0600) != 0) {
+    const int e = errno;
+    ::close(fd_);
+    ::unlink(path_.c_str());
+    errno = e;
+    throw_errno("cannot set mode 0600 on " + path_);
+  }
   delayed_.reserve(options_.delay_capacity);
   refresh_peers(true);
 }

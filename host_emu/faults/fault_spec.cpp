@@ -1,9 +1,11 @@
 #include "faults/fault_spec.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <system_error>
 
 namespace visforce::emu {
 
@@ -29,13 +31,11 @@ double parse_number(const std::string& text, const std::string& what) {
   return v;
 }
 
+// The shortest text that reads back as the same double (0.05, not 0.05000000000000000277).
 std::string number_text(double v) {
-  std::ostringstream o;
-  o.precision(17);
-  o << v;
-  std::string s = o.str();
-  // TOML wants a float to look like one when it is not integral.
-  return s;
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 std::vector<std::string> split(const std::string& s, char sep) {

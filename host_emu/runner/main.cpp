@@ -5,8 +5,13 @@
 //   visforce-emu check SCENARIO.toml [--set key=value ...]
 //
 // Exit status: 0 when the run finished and wrote its outputs (whatever the task's outcome,
-// which summary.json and the last line report), 2 for a usage or scenario error, 1 otherwise.
+// which summary.json and the last line report), 2 for a usage or scenario error, 1 otherwise;
+// 130 (SIGINT) or 143 (SIGTERM) for an interrupted run, which still flushes its logs and writes
+// its summary (outcome "interrupted"). A second signal ends the process at once.
 
+#include <signal.h>
+
+#include <atomic>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -20,6 +25,21 @@
 #include "runner/scenario.hpp"
 
 namespace {
+
+std::atomic<int> g_interrupt{0};
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void on_interrupt(int sig) { g_interrupt.store(sig, std::memory_order_relaxed); }
+
+// SIGINT and SIGTERM ask the run to stop cleanly; SA_RESETHAND: the second one kills.
+void install_interrupt_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_interrupt;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 int check(const std::string& path, const std::vector<std::string>& sets) {
   using namespace visforce;
@@ -98,6 +118,8 @@ int main(int argc, char** argv) {
     opt.progress = !quiet;
     opt.control_extra_us = extra_control;
     opt.vision_extra_us = extra_vision;
+    opt.interrupt = &g_interrupt;
+    install_interrupt_handlers();
     const visforce::emu::RunOutcome r = visforce::emu::run_scenario(s, opt);
     const auto& j = r.summary;
     std::printf("%s: %s (%s); %.1f s simulated in %.2f s (%.0fx real time); distance %.0f mm",
@@ -109,6 +131,7 @@ int main(int argc, char** argv) {
                   j["force"]["rms_error_N"].get<double>(), j["force"]["contact_lost_s"].get<double>());
     }
     std::printf("\n  outputs in %s\n", out.c_str());
+    if (r.outcome == "interrupted") return 128 + g_interrupt.load();
     return 0;
   } catch (const visforce::emu::FaultError& e) {
     std::fprintf(stderr, "visforce-emu: %s\n", e.what());

@@ -1,5 +1,8 @@
 #include "runner/recorder.hpp"
 
+#include <filesystem>
+#include <stdexcept>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -72,11 +75,12 @@ Recorder::Recorder(const std::string& dir, const Scenario& s, const FirmwareSetu
     : s_(s),
       f_(f),
       ch_(ch),
-      control_(dir + "/control.csv"),
-      vision_(dir + "/vision.csv"),
-      path_(dir + "/path.csv"),
-      world_(dir + "/world.csv"),
-      can_(dir + "/can.log"),
+      dir_(dir),
+      control_(dir + "/control.csv.part"),
+      vision_(dir + "/vision.csv.part"),
+      path_(dir + "/path.csv.part"),
+      world_(dir + "/world.csv.part"),
+      can_(dir + "/can.log.part"),
       candump_(can_, "vcan0") {
   if (!control_ || !vision_ || !path_ || !world_ || !can_) {
     throw ScenarioError("cannot write the outputs into '" + dir + "'");
@@ -360,6 +364,13 @@ void Recorder::finish() {
   path_.flush();
   world_.flush();
   can_.flush();
+  for (auto* f : {&control_, &vision_, &path_, &world_, &can_}) {
+    if (!*f) throw std::runtime_error("writing the logs into '" + dir_ + "' failed");
+    f->close();
+  }
+  for (const char* name : {"control.csv", "vision.csv", "path.csv", "world.csv", "can.log"}) {
+    std::filesystem::rename(dir_ + "/" + name + ".part", dir_ + "/" + name);
+  }
 }
 
 }  // namespace visforce::emu

@@ -94,7 +94,8 @@ class Recorder {
 
   /// Writes everything the rings hold now (the writer thread's loop, or between lockstep steps).
   void drain();
-  /// Last drain, the path match, flush and close.
+  /// Last drain, the path match, flush and close; the files (written as NAME.part) get their
+  /// names only then, so that a reader never sees half a log.
   void finish();
 
   const RunStats& stats() const { return stats_; }
@@ -120,6 +121,7 @@ class Recorder {
   partitions::Channels& ch_;
   rt::SpscRing<WorldRecord, kWorldLogCapacity> world_ring_;
   rt::SpscRing<CanLogRecord, kCanLogCapacity> can_ring_;
+  std::string dir_;
   std::ofstream control_, vision_, path_, world_, can_;
   hal::posix::CandumpWriter candump_;
   RunStats stats_{};

@@ -1,5 +1,6 @@
 #include "runner/run.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -251,6 +252,7 @@ class Emulation {
           end_at = std::min(end_limit, t + static_cast<TimeUs>(std::llround(s_.runner.tail_s * 1e6)));
         }
         progress(static_cast<double>(t) * 1e-6, seconds_since(wall0), rec_->stats().distance_mm, false);
+        if (interrupted()) break;
       }
       while (next_tick <= t) next_tick += tick;
     }
@@ -343,7 +345,7 @@ class Emulation {
           end_at = std::min(end_limit, t + static_cast<TimeUs>(std::llround(s_.runner.tail_s * 1e6)));
         }
         progress(static_cast<double>(t) * 1e-6, seconds_since(wall0), st.path_length_mm, false);
-        if (t >= end_at) break;
+        if (t >= end_at || interrupted()) break;
       }
       control_thread.stop();
       vision_thread.stop();
@@ -361,9 +363,22 @@ class Emulation {
     host_.vision_misses = vision_over;
   }
 
+  // Written under a temporary name and renamed: a reader sees the old file or the whole new one.
   static void write_json(const std::string& path, const nlohmann::ordered_json& j) {
-    std::ofstream o(path);
-    o << j.dump(2) << "\n";
+    const std::string tmp = path + ".part";
+    {
+      std::ofstream o(tmp);
+      o << j.dump(2) << "\n";
+      o.flush();
+      if (!o) throw std::runtime_error("cannot write " + path);
+    }
+    std::filesystem::rename(tmp, path);
+  }
+
+  bool interrupted() {
+    if (opt_.interrupt == nullptr || interrupt_signal_ != 0) return interrupt_signal_ != 0;
+    interrupt_signal_ = opt_.interrupt->load(std::memory_order_relaxed);
+    return interrupt_signal_ != 0;
   }
 
   void write_host_timing() {
@@ -381,7 +396,14 @@ class Emulation {
     const partitions::ControlRecord& last = st.last_control;
     RunOutcome out;
     const double sim_s = static_cast<double>(sim_end_us_) * 1e-6;
-    if (last.phase == ControlPhase::finished) {
+    if (interrupt_signal_ != 0 && !terminal(control_->status())) {
+      out.outcome = "interrupted";
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "interrupted by %s at %.2f s (phase %s)",
+                    interrupt_signal_ == SIGTERM ? "SIGTERM" : interrupt_signal_ == SIGINT ? "SIGINT" : "a signal", sim_s,
+                    partitions::to_string(last.phase));
+      out.reason = buf;
+    } else if (last.phase == ControlPhase::finished) {
       out.outcome = "completed";
       out.reason = "program finished";
     } else if (last.phase == ControlPhase::error) {
@@ -504,6 +526,7 @@ class Emulation {
   TimeUs sim_end_us_ = 0;
   double wall_s_ = 0.0;
   double last_progress_wall_ = 0.0;
+  int interrupt_signal_ = 0;
   HostTiming host_;
 };
 

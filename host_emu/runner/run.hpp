@@ -12,10 +12,12 @@
 //             permitted), the world on a 1 kHz thread, the writer on its own; deadline misses
 //             counted.
 //
-// Outputs in the run directory: summary.json, control.csv, vision.csv, path.csv, world.csv,
+// Every output file is written under a temporary name and renamed when complete, so a reader
+// never sees half a file. Outputs in the run directory: summary.json, control.csv, vision.csv, path.csv, world.csv,
 // can.log, host_timing.json and (with plots) paths.png, forces.png, velocity.png,
 // curvature.png.
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -35,10 +37,14 @@ struct RunOptions {
   std::string plot_script;            ///< tools/scripts/plot_run.py (empty: the built-in path)
   std::uint32_t control_extra_us = 0; ///< lockstep: extra execution time charged per control step
   std::uint32_t vision_extra_us = 0;  ///< lockstep: extra execution time charged per vision step
+  /// When it becomes nonzero (a signal number; main.cpp's SIGINT/SIGTERM handler), the run stops
+  /// at the next control step (lockstep) or poll (real time, 20 ms), flushes its logs and writes
+  /// its summary with outcome "interrupted".
+  const std::atomic<int>* interrupt = nullptr;
 };
 
 struct RunOutcome {
-  std::string outcome;  ///< completed | safe_stop | error
+  std::string outcome;  ///< completed | safe_stop | error | interrupted
   std::string reason;
   nlohmann::ordered_json summary;
 };

@@ -1,0 +1,263 @@
+// One closed-loop run per fault kind (lockstep, seeded, short): sine_feedforward (§6.5, vision
+// and force contour following at 25 mm/s) shortened to 50 mm of following, which starts at about
+// 5.2 s; each fault begins at 5.6 s, during the following. The expected outcomes are in ONE table
+// (kExpectations): ride-through where the design allows it, a named safe stop within a stated
+// time otherwise. docs/safety.md ("Emulator tests") lists the same rows.
+//
+// Rows marked `needs_guard` expect the safety supervisor (vision age → slow down / hold / stop,
+// encoder plausibility, stage monitors; branch `guard`). Until it is merged they run, check that
+// the fault was injected, and are SKIPPED with the outcome they got when that outcome differs;
+// once it is merged, clear the flag and the row is a hard check. The reasons of the firmware's
+// stops today are the control partition's ("force sensor failed (...)"); with the supervisor they
+// become its trip names ("safety: can_bus_off", ...): adjust `reason` in the table.
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "emu_process.hpp"
+#include "runner/run.hpp"
+#include "runner_test_util.hpp"
+
+namespace visforce::test {
+namespace {
+
+constexpr double kFaultAt = 5.6;  // s, during the following (it starts at about 5.2 s)
+const char* const kAt = "@5.6";
+const char* const kShort = "task.until.relative_distance=50";
+
+enum class Expect { ride_through, safe_stop };
+
+struct Expectation {
+  const char* kind;        // the summary's faults.<kind>
+  const char* fault;       // the --fault argument ("@" window appended when `at` is true)
+  bool at;                 // append "@5.6"
+  Expect outcome;
+  const char* reason;      // safe_stop: a part of summary.reason
+  double max_stop_s;       // safe_stop: fault start → first stopped control step
+  bool needs_guard;        // see the file comment
+  const char* why;
+};
+
+// clang-format off
+const Expectation kExpectations[] = {
+  // CAN, on the wire
+  {"can_drop",     "can_drop:rate=1,count=1",  true,  Expect::ride_through, "",                    0.0,  false, "one lost F/T reply: the sample is missing for one cycle (max_missing_samples 5)"},
+  {"can_burst",    "can_burst:4",              true,  Expect::ride_through, "",                    0.0,  false, "4 lost requests: 4 cycles without a sample, within max_missing_samples"},
+  {"can_burst",    "can_burst:20",             true,  Expect::safe_stop,    "force sensor failed", 0.10, false, "20 lost requests: more than 5 cycles without a sample"},
+  {"can_delay",    "can_delay:1000",           true,  Expect::ride_through, "",                    0.0,  false, "1 ms on request and reply: within the 5 ms reply deadline"},
+  {"can_delay",    "can_delay:4000",           true,  Expect::safe_stop,    "force sensor failed", 0.10, false, "4 ms each way: every reply misses its 5 ms deadline"},
+  {"can_corrupt",  "can_corrupt:0.02",         true,  Expect::ride_through, "",                    0.0,  false, "2 % CRC errors: isolated lost samples; error counters stay low"},
+  {"can_corrupt",  "can_corrupt:1",            true,  Expect::safe_stop,    "force sensor failed", 0.10, false, "every frame destroyed"},
+  {"can_wrong_id", "can_wrong_id",             true,  Expect::safe_stop,    "force sensor failed", 0.10, false, "replies on a foreign id are not the sensor's: reply timeouts"},
+  {"can_busoff",   "can_busoff",               true,  Expect::safe_stop,    "force sensor failed", 0.10, false, "the firmware's controller off the bus (guard: 'safety: can_bus_off')"},
+  // F/T sensor gauges
+  {"ft_saturate",  "ft_saturate",              true,  Expect::safe_stop,    "force sensor failed", 0.10, false, "a gauge at its rail: saturated samples are not used"},
+  {"ft_stuck",     "ft_stuck",                 true,  Expect::safe_stop,    "force sensor failed", 0.30, false, "stuck for firmware.stuck_gauge_cycles (20) while the others move, then 5 missing"},
+  {"ft_drift",     "ft_drift:n_per_s=5,axis=1", true, Expect::ride_through, "",                    0.0,  false, "undetectable from the sensor alone: the control holds the MEASURED force; see the drift test"},
+  // camera
+  {"cam_drop",     "cam_drop:0.3",             true,  Expect::ride_through, "",                    0.0,  false, "30 % of the frames lost: the newest result is at most a few periods old"},
+  {"cam_occlude",  "cam_occlude:0.5",          true,  Expect::ride_through, "",                    0.0,  false, "the top half covered: the scan lines across the centre still find the contour"},
+  {"cam_black",    "cam_black",                true,  Expect::safe_stop,    "vision",              1.00, true,  "no contour: vision age → slow down, then stop (supervisor)"},
+  {"cam_saturated","cam_saturated",            true,  Expect::safe_stop,    "vision",              1.00, true,  "no contour: as cam_black"},
+  {"cam_drop",     "cam_drop:1",               true,  Expect::safe_stop,    "vision",              1.00, true,  "no frames at all: vision result age beyond the limit"},
+  // encoders
+  {"enc_glitch",   "enc_glitch:rad=0.05",      true,  Expect::safe_stop,    "encoder",             0.05, true,  "a 50 mrad jump in 10 ms is far beyond the joint speed limit (supervisor)"},
+};
+// clang-format on
+
+struct FaultRun {
+  emu::RunOutcome out;
+  double first_stop_s = -1.0;  // first control step in phase `stopped`
+  std::uint64_t injected = 0;
+};
+
+FaultRun run_fault(const std::string& fault, const std::string& kind, const std::vector<std::string>& extra_sets = {}) {
+  const std::string dir = temp_run_dir("fault_" + kind);
+  RunRequest q;
+  q.sets = emu::fault_overrides(fault);
+  q.sets.insert(q.sets.end(), extra_sets.begin(), extra_sets.end());
+  FaultRun r;
+  r.out = run_scenario_into("sine_feedforward", dir, q);
+  const std::vector<std::string> rows = lines_of(read_file(dir + "/control.csv"));
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    std::istringstream in(rows[i]);
+    std::string t, phase;
+    std::getline(in, t, ',');
+    std::getline(in, phase, ',');
+    if (phase == "stopped") {
+      r.first_stop_s = std::stod(t);
+      break;
+    }
+  }
+  const auto& f = r.out.summary["faults"];
+  if (f.contains(kind)) r.injected = f[kind]["injected"].get<std::uint64_t>();
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+std::string describe(const FaultRun& r) {
+  std::ostringstream o;
+  o << r.out.outcome << " (" << r.out.reason << ")";
+  if (r.first_stop_s >= 0.0) o << ", stopped " << (r.first_stop_s - kFaultAt) << " s after the fault";
+  return o.str();
+}
+
+void PrintTo(const Expectation& e, std::ostream* os) { *os << e.fault; }
+
+class FaultKinds : public ::testing::TestWithParam<Expectation> {};
+
+TEST_P(FaultKinds, ExpectedOutcome) {
+  const Expectation& e = GetParam();
+  const std::string fault = std::string(e.fault) + (e.at ? kAt : "");
+  SCOPED_TRACE(fault + ": " + e.why);
+  const FaultRun r = run_fault(fault, e.kind, {kShort});
+  ASSERT_GT(r.injected, 0u) << "the fault was not injected: " << describe(r);
+  EXPECT_EQ(r.out.summary["log"]["records_dropped"].get<int>(), 0);
+
+  const bool ok_outcome = e.outcome == Expect::ride_through ? r.out.outcome == "completed" : r.out.outcome == "safe_stop";
+  if (e.needs_guard && !(ok_outcome && r.out.reason.find(e.reason) != std::string::npos)) {
+    GTEST_SKIP() << "needs the safety supervisor (branch guard): got " << describe(r);
+  }
+  if (e.outcome == Expect::ride_through) {
+    EXPECT_EQ(r.out.outcome, "completed") << describe(r);
+    EXPECT_NEAR(r.out.summary["distance_mm"].get<double>(), 50.0, 2.0);
+    EXPECT_LT(r.first_stop_s, 0.0) << describe(r);
+  } else {
+    EXPECT_EQ(r.out.outcome, "safe_stop") << describe(r);
+    EXPECT_NE(r.out.reason.find(e.reason), std::string::npos) << describe(r);
+    ASSERT_GE(r.first_stop_s, kFaultAt) << describe(r);
+    EXPECT_LE(r.first_stop_s - kFaultAt, e.max_stop_s + 1e-9) << describe(r);
+  }
+}
+
+std::string row_name(const ::testing::TestParamInfo<Expectation>& info) {
+  std::string n = info.param.fault;
+  for (char& c : n) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, FaultKinds, ::testing::ValuesIn(kExpectations), row_name);
+
+TEST(Faults, FivePercentCanDropCompletesSineFeedforward) {
+  // The issue's acceptance run: the whole scenario (550 mm) with 5 % of the frames lost.
+  const FaultRun r = run_fault("can_drop:0.05", "can_drop");
+  ASSERT_EQ(r.out.outcome, "completed") << describe(r);
+  EXPECT_GT(r.out.summary["distance_mm"].get<double>(), 545.0);
+  EXPECT_GT(r.injected, 100u);
+  // The frames lost show as sensor faults; the force is still held.
+  EXPECT_GT(r.out.summary["can"]["sensor_faults"].get<int>(), 0);
+  EXPECT_NEAR(r.out.summary["force"]["mean_N"].get<double>(), 30.0, 3.0);
+}
+
+// Two runs in one process are not independent: the skills keep their state in static storage
+// (firmware/skills/hooks.cpp) and a second run continues the first one's contour log. Tests
+// that compare runs therefore run the CLI in child processes.
+struct CliRun {
+  nlohmann::ordered_json summary;
+  std::string dir;
+  int exit_code = -1;
+};
+
+CliRun run_cli(const std::string& tag, const std::vector<std::string>& args) {
+  CliRun r;
+  r.dir = temp_run_dir(tag);
+  std::vector<std::string> argv = {VISFORCE_EMU_BINARY, "run", scenario_path("sine_feedforward"), "--out", r.dir, "--no-plots",
+                                   "--quiet", "--set", kShort};
+  argv.insert(argv.end(), args.begin(), args.end());
+  Child c = spawn(argv);
+  r.exit_code = c.wait(120.0);
+  r.summary = nlohmann::ordered_json::parse(read_file(r.dir + "/summary.json"));
+  return r;
+}
+
+// Mean of a column of a run's CSV over t0 <= t_s < t1.
+double mean_of(const std::string& csv, const std::string& column, double t0, double t1) {
+  const std::vector<std::string> rows = lines_of(read_file(csv));
+  std::vector<std::string> head;
+  {
+    std::istringstream in(rows.at(0));
+    for (std::string c; std::getline(in, c, ',');) head.push_back(c);
+  }
+  const auto col = static_cast<std::size_t>(std::find(head.begin(), head.end(), column) - head.begin());
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    std::istringstream in(rows[i]);
+    std::vector<std::string> f;
+    for (std::string c; std::getline(in, c, ',');) f.push_back(c);
+    const double t = std::stod(f.at(0));
+    if (t >= t0 && t < t1) {
+      sum += std::stod(f.at(col));
+      ++n;
+    }
+  }
+  return n > 0 ? sum / n : std::nan("");
+}
+
+TEST(Faults, BiasDriftShiftsTheTrueForceByTheDrift) {
+  // The firmware regulates the MEASURED force; a bias drifting by 5 N/s on the sensor's y axis
+  // (the contact normal here) moves the TRUE force by the drift, undetected (docs/safety.md).
+  // Over 6.9-7.2 s the bias is 5 N/s × (7.05 − 5.6) s ≈ 7.3 N.
+  const CliRun nominal = run_cli("drift_nominal", {});
+  const CliRun drift = run_cli("drift", {"--fault", "ft_drift:n_per_s=5,axis=1@5.6"});
+  ASSERT_EQ(nominal.summary["outcome"], "completed");
+  ASSERT_EQ(drift.summary["outcome"], "completed") << drift.summary["reason"];
+  EXPECT_GT(drift.summary["faults"]["ft_drift"]["injected"].get<int>(), 100);
+  const double measured_nom = mean_of(nominal.dir + "/control.csv", "Fy", 6.9, 7.2);
+  const double measured_drift = mean_of(drift.dir + "/control.csv", "Fy", 6.9, 7.2);
+  EXPECT_NEAR(measured_drift, measured_nom, 1.5);  // the measurement is held at the set-point
+  const double true_nom = mean_of(nominal.dir + "/world.csv", "Fn", 6.9, 7.2);
+  const double true_drift = mean_of(drift.dir + "/world.csv", "Fn", 6.9, 7.2);
+  EXPECT_NEAR(std::fabs(true_drift - true_nom), 5.0 * (7.05 - kFaultAt), 1.5) << true_nom << " → " << true_drift;
+  std::filesystem::remove_all(nominal.dir);
+  std::filesystem::remove_all(drift.dir);
+}
+
+TEST(Faults, SameSeedSameFaults) {
+  const CliRun a = run_cli("seed_a", {"--fault", "can_drop:0.2@5.6"});
+  const CliRun b = run_cli("seed_b", {"--fault", "can_drop:0.2@5.6"});
+  const CliRun c = run_cli("seed_c", {"--fault", "can_drop:0.2@5.6", "--seed", "7"});
+  EXPECT_EQ(emu::deterministic_summary(a.summary), emu::deterministic_summary(b.summary));
+  EXPECT_GT(a.summary["faults"]["can_drop"]["injected"].get<int>(), 0);
+  EXPECT_NE(a.summary["faults"]["can_drop"]["injected"], c.summary["faults"]["can_drop"]["injected"]);
+  for (const auto* r : {&a, &b, &c}) std::filesystem::remove_all(r->dir);
+}
+
+TEST(Faults, WindowEndsTheFault) {
+  // A bus-off with an end restarts the controller; frames dropped only inside the window.
+  const FaultRun r = run_fault("can_drop:rate=1@5.6-5.62", "can_drop", {kShort});
+  ASSERT_EQ(r.out.outcome, "completed") << describe(r);
+  EXPECT_GE(r.injected, 2u);
+  EXPECT_LE(r.injected, 6u);  // ~3 frames per 10 ms cycle while the replies still come
+}
+
+TEST(Faults, OverloadBecomesTheStageMonitorKeys) {
+  // The translation is checked in test_fault_spec.cpp; here the run, which needs the stage
+  // monitors' timing.inject keys (branch guard).
+  const std::string dir = temp_run_dir("fault_overload");
+  RunRequest q;
+  q.sets = emu::fault_overrides("overload:control.force=20000@5.6-5.8");
+  q.sets.push_back(kShort);
+  emu::RunOutcome out;
+  try {
+    out = run_scenario_into("sine_feedforward", dir, q);
+  } catch (const emu::ScenarioError& e) {
+    std::filesystem::remove_all(dir);
+    GTEST_SKIP() << "needs the stage monitors' timing.inject keys (branch guard): " << e.what();
+  }
+  std::filesystem::remove_all(dir);
+  // 20 ms extra in a 10 ms control period: the deadline monitor must see it.
+  EXPECT_GT(out.summary["timing"]["control"]["deadline_misses"].get<int>(), 0);
+}
+
+}  // namespace
+}  // namespace visforce::test
