@@ -9,6 +9,8 @@
 # build/fuzz/corpus/<name>/ (the working corpus, reused by the next run). Crashes, leaks and
 # timeouts are written to build/fuzz/artifacts/<name>/; the script then fails. Extra
 # libFuzzer flags can be given in FUZZ_FLAGS (e.g. FUZZ_FLAGS="-jobs=2 -workers=2").
+# Without clang++ and its libFuzzer runtime (tools/setup.sh installs clang, libclang-rt-14-dev)
+# the script fails with a message; with FUZZ_OPTIONAL=1 (tools/test.sh) it skips with it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -28,6 +30,21 @@ if [ "$target" != "all" ]; then
     exit 2
   fi
   targets=("$target")
+fi
+
+# clang++ with a libFuzzer runtime?
+probe_dir="$(mktemp -d)"
+trap 'rm -rf "$probe_dir"' EXIT
+printf 'extern "C" int LLVMFuzzerTestOneInput(const unsigned char*, unsigned long) { return 0; }\n' > "$probe_dir/probe.cpp"
+if ! command -v clang++ >/dev/null 2>&1 ||
+   ! clang++ -fsanitize=fuzzer,address "$probe_dir/probe.cpp" -o "$probe_dir/probe" >/dev/null 2>&1; then
+  msg="fuzz: clang++ with libFuzzer is not installed (tools/setup.sh installs clang and libclang-rt-14-dev)"
+  if [ "${FUZZ_OPTIONAL:-0}" = "1" ]; then
+    echo "$msg; the fuzz runs are SKIPPED"
+    exit 0
+  fi
+  echo "$msg" >&2
+  exit 2
 fi
 
 cmake --preset fuzz >/dev/null

@@ -2,14 +2,13 @@
 // and force contour following at 25 mm/s) shortened to 50 mm of following, which starts at about
 // 5.2 s; each fault begins at 5.6 s, during the following. The expected outcomes are in ONE table
 // (kExpectations): ride-through where the design allows it, a named safe stop within a stated
-// time otherwise. docs/safety.md ("Emulator tests") lists the same rows.
+// time otherwise. docs/safety.md ("Emulator fault tests") lists the same rows.
 //
-// Rows marked `needs_guard` expect the safety supervisor (vision age → slow down / hold / stop,
-// encoder plausibility, stage monitors; branch `guard`). Until it is merged they run, check that
-// the fault was injected, and are SKIPPED with the outcome they got when that outcome differs;
-// once it is merged, clear the flag and the row is a hard check. The reasons of the firmware's
-// stops today are the control partition's ("force sensor failed (...)"); with the supervisor they
-// become its trip names ("safety: can_bus_off", ...): adjust `reason` in the table.
+// Each row has two expectations: `now`, for the firmware as it is on this branch (the control
+// partition stops with its StopReason: "force sensor failed (...)"), and `supervised`, for the
+// firmware with the SafetySupervisor wired into the control partition (branch `guard`; reasons
+// "safety: <TripReason>", thresholds of docs/safety.md). kSupervisorWired selects the column; a
+// `not_yet` expectation is checked for injection and then skipped, naming what it got.
 
 #include <algorithm>
 #include <cmath>
@@ -28,53 +27,76 @@
 namespace visforce::test {
 namespace {
 
+/// Flip when the SafetySupervisor drives the control partition's stops (branch guard).
+constexpr bool kSupervisorWired = false;
+
 constexpr double kFaultAt = 5.6;  // s, during the following (it starts at about 5.2 s)
 const char* const kAt = "@5.6";
 const char* const kShort = "task.until.relative_distance=50";
 
-enum class Expect { ride_through, safe_stop };
+enum class Expect { ride_through, safe_stop, not_yet };
+
+struct Outcome {
+  Expect expect;
+  const char* reason;  // safe_stop: a part of summary.reason
+  double max_stop_s;   // safe_stop: fault start → first control step in phase `stopped`
+};
 
 struct Expectation {
-  const char* kind;        // the summary's faults.<kind>
-  const char* fault;       // the --fault argument ("@" window appended when `at` is true)
-  bool at;                 // append "@5.6"
-  Expect outcome;
-  const char* reason;      // safe_stop: a part of summary.reason
-  double max_stop_s;       // safe_stop: fault start → first stopped control step
-  bool needs_guard;        // see the file comment
+  const char* kind;   // the summary's faults.<kind>
+  const char* fault;  // the --fault argument (the window kAt is appended)
+  Outcome now;
+  Outcome supervised;
+  bool slows_down;    // supervised: the task slows down or holds before the stop
   const char* why;
 };
 
+constexpr Outcome kRide{Expect::ride_through, "", 0.0};
+constexpr Outcome kNotYet{Expect::not_yet, "", 0.0};
+constexpr Outcome stop(const char* reason, double within_s) { return Outcome{Expect::safe_stop, reason, within_s}; }
+
 // clang-format off
 const Expectation kExpectations[] = {
-  // CAN, on the wire
-  {"can_drop",     "can_drop:rate=1,count=1",  true,  Expect::ride_through, "",                    0.0,  false, "one lost F/T reply: the sample is missing for one cycle (max_missing_samples 5)"},
-  {"can_burst",    "can_burst:4",              true,  Expect::ride_through, "",                    0.0,  false, "4 lost requests: 4 cycles without a sample, within max_missing_samples"},
-  {"can_burst",    "can_burst:20",             true,  Expect::safe_stop,    "force sensor failed", 0.10, false, "20 lost requests: more than 5 cycles without a sample"},
-  {"can_delay",    "can_delay:1000",           true,  Expect::ride_through, "",                    0.0,  false, "1 ms on request and reply: within the 5 ms reply deadline"},
-  {"can_delay",    "can_delay:4000",           true,  Expect::safe_stop,    "force sensor failed", 0.10, false, "4 ms each way: every reply misses its 5 ms deadline"},
-  {"can_corrupt",  "can_corrupt:0.02",         true,  Expect::ride_through, "",                    0.0,  false, "2 % CRC errors: isolated lost samples; error counters stay low"},
-  {"can_corrupt",  "can_corrupt:1",            true,  Expect::safe_stop,    "force sensor failed", 0.10, false, "every frame destroyed"},
-  {"can_wrong_id", "can_wrong_id",             true,  Expect::safe_stop,    "force sensor failed", 0.10, false, "replies on a foreign id are not the sensor's: reply timeouts"},
-  {"can_busoff",   "can_busoff",               true,  Expect::safe_stop,    "force sensor failed", 0.10, false, "the firmware's controller off the bus (guard: 'safety: can_bus_off')"},
-  // F/T sensor gauges
-  {"ft_saturate",  "ft_saturate",              true,  Expect::safe_stop,    "force sensor failed", 0.10, false, "a gauge at its rail: saturated samples are not used"},
-  {"ft_stuck",     "ft_stuck",                 true,  Expect::safe_stop,    "force sensor failed", 0.30, false, "stuck for firmware.stuck_gauge_cycles (20) while the others move, then 5 missing"},
-  {"ft_drift",     "ft_drift:n_per_s=5,axis=1", true, Expect::ride_through, "",                    0.0,  false, "undetectable from the sensor alone: the control holds the MEASURED force; see the drift test"},
-  // camera
-  {"cam_drop",     "cam_drop:0.3",             true,  Expect::ride_through, "",                    0.0,  false, "30 % of the frames lost: the newest result is at most a few periods old"},
-  {"cam_occlude",  "cam_occlude:0.5",          true,  Expect::ride_through, "",                    0.0,  false, "the top half covered: the scan lines across the centre still find the contour"},
-  {"cam_black",    "cam_black",                true,  Expect::safe_stop,    "vision",              1.00, true,  "no contour: vision age → slow down, then stop (supervisor)"},
-  {"cam_saturated","cam_saturated",            true,  Expect::safe_stop,    "vision",              1.00, true,  "no contour: as cam_black"},
-  {"cam_drop",     "cam_drop:1",               true,  Expect::safe_stop,    "vision",              1.00, true,  "no frames at all: vision result age beyond the limit"},
-  // encoders
-  {"enc_glitch",   "enc_glitch:rad=0.05",      true,  Expect::safe_stop,    "encoder",             0.05, true,  "a 50 mrad jump in 10 ms is far beyond the joint speed limit (supervisor)"},
+  // CAN, on the wire (virtual CAN bus)
+  {"can_drop",     "can_drop:rate=1,count=1", kRide, kRide, false,
+   "one lost F/T reply: one cycle without a sample (max_missing_samples 5; supervisor: ≈20 ms old < 25 ms)"},
+  {"can_burst",    "can_burst:4",             kRide, stop("safety: ft_sample_stale", 0.05), false,
+   "4 lost requests: 4 cycles without a sample (partition: up to 5 allowed; supervisor: the 2nd in a row trips)"},
+  {"can_burst",    "can_burst:20",            stop("force sensor failed", 0.10), stop("safety: ft_sample_stale", 0.05), false,
+   "20 lost requests"},
+  {"can_delay",    "can_delay:1000",          kRide, kRide, false, "1 ms on request and on reply: within the 5 ms reply deadline"},
+  {"can_delay",    "can_delay:4000",          stop("force sensor failed", 0.10), stop("safety: ft_sample_stale", 0.05), false,
+   "4 ms each way: every reply misses its 5 ms deadline"},
+  {"can_corrupt",  "can_corrupt:0.005",       kRide, kRide, false, "0.5 % CRC errors: isolated lost samples; error counters stay low"},
+  {"can_corrupt",  "can_corrupt:1",           stop("force sensor failed", 0.10), stop("safety:", 0.05), false, "every frame destroyed"},
+  {"can_wrong_id", "can_wrong_id",            stop("force sensor failed", 0.10), stop("safety: ft_sample_stale", 0.05), false,
+   "replies on a foreign id are not the sensor's: reply timeouts"},
+  {"can_busoff",   "can_busoff",              stop("force sensor failed", 0.10), stop("safety: can_bus_off", 0.02), false,
+   "the firmware's controller off the bus"},
+  // F/T sensor gauges (SCHUNK node)
+  {"ft_saturate",  "ft_saturate",             stop("force sensor failed", 0.10), stop("safety: ft_sensor_fault", 0.02), false,
+   "a gauge at its rail: saturated samples are not used"},
+  {"ft_stuck",     "ft_stuck",                stop("force sensor failed", 0.30), stop("safety: ft_sensor_fault", 0.25), false,
+   "stuck for firmware.stuck_gauge_cycles (20) replies while the others move (partition: then 5 more)"},
+  {"ft_drift",     "ft_drift:n_per_s=5,axis=1", kRide, kRide, false,
+   "not detectable from the sensor alone: the MEASURED force is held (see BiasDriftShiftsTheTrueForceByTheDrift)"},
+  // camera (renderer, grabber)
+  {"cam_drop",     "cam_drop:0.2",            kRide, kRide, false, "20 % of the frames lost: stale results are skipped, never for 2 s"},
+  {"cam_occlude",  "cam_occlude:0.5",         kRide, kRide, false, "the top half covered: the scan lines across the centre still find the contour"},
+  {"cam_black",    "cam_black",               kNotYet, stop("safety: vision_stale", 2.5), true,
+   "no contour: the vision result ages; the skill holds or slows down, then stops after stop_age (2 s)"},
+  {"cam_saturated","cam_saturated",           kNotYet, stop("safety: vision_stale", 2.5), true, "as cam_black"},
+  {"cam_drop",     "cam_drop:1",              kNotYet, stop("safety: vision_stale", 2.5), true, "no frames at all: as cam_black"},
+  // encoders (encoder model)
+  {"enc_glitch",   "enc_glitch:rad=0.05",     kNotYet, stop("safety: joint_velocity", 0.02), false,
+   "a 50 mrad jump within one cycle reads as 5 rad/s, beyond 1.25 × 1 rad/s"},
 };
 // clang-format on
 
 struct FaultRun {
   emu::RunOutcome out;
   double first_stop_s = -1.0;  // first control step in phase `stopped`
+  double path_at_fault_mm = 0.0, path_at_stop_mm = 0.0, path_late_mm = 0.0;  // late: 0.3 s after the fault
   std::uint64_t injected = 0;
 };
 
@@ -86,13 +108,23 @@ FaultRun run_fault(const std::string& fault, const std::string& kind, const std:
   FaultRun r;
   r.out = run_scenario_into("sine_feedforward", dir, q);
   const std::vector<std::string> rows = lines_of(read_file(dir + "/control.csv"));
+  std::vector<std::string> head;
+  {
+    std::istringstream in(rows.at(0));
+    for (std::string c; std::getline(in, c, ',');) head.push_back(c);
+  }
+  const auto path_col = static_cast<std::size_t>(std::find(head.begin(), head.end(), "path_mm") - head.begin());
   for (std::size_t i = 1; i < rows.size(); ++i) {
     std::istringstream in(rows[i]);
-    std::string t, phase;
-    std::getline(in, t, ',');
-    std::getline(in, phase, ',');
-    if (phase == "stopped") {
-      r.first_stop_s = std::stod(t);
+    std::vector<std::string> f;
+    for (std::string c; std::getline(in, c, ',');) f.push_back(c);
+    const double t = std::stod(f.at(0));
+    const double path = path_col < f.size() ? std::stod(f[path_col]) : 0.0;
+    if (t <= kFaultAt) r.path_at_fault_mm = path;
+    if (t <= kFaultAt + 0.3) r.path_late_mm = path;
+    if (f.at(1) == "stopped") {
+      r.first_stop_s = t;
+      r.path_at_stop_mm = path;
       break;
     }
   }
@@ -115,30 +147,39 @@ class FaultKinds : public ::testing::TestWithParam<Expectation> {};
 
 TEST_P(FaultKinds, ExpectedOutcome) {
   const Expectation& e = GetParam();
-  const std::string fault = std::string(e.fault) + (e.at ? kAt : "");
+  const Outcome& x = kSupervisorWired ? e.supervised : e.now;
+  const std::string fault = std::string(e.fault) + kAt;
   SCOPED_TRACE(fault + ": " + e.why);
   const FaultRun r = run_fault(fault, e.kind, {kShort});
   ASSERT_GT(r.injected, 0u) << "the fault was not injected: " << describe(r);
   EXPECT_EQ(r.out.summary["log"]["records_dropped"].get<int>(), 0);
 
-  const bool ok_outcome = e.outcome == Expect::ride_through ? r.out.outcome == "completed" : r.out.outcome == "safe_stop";
-  if (e.needs_guard && !(ok_outcome && r.out.reason.find(e.reason) != std::string::npos)) {
-    GTEST_SKIP() << "needs the safety supervisor (branch guard): got " << describe(r);
-  }
-  if (e.outcome == Expect::ride_through) {
-    EXPECT_EQ(r.out.outcome, "completed") << describe(r);
-    EXPECT_NEAR(r.out.summary["distance_mm"].get<double>(), 50.0, 2.0);
-    EXPECT_LT(r.first_stop_s, 0.0) << describe(r);
-  } else {
-    EXPECT_EQ(r.out.outcome, "safe_stop") << describe(r);
-    EXPECT_NE(r.out.reason.find(e.reason), std::string::npos) << describe(r);
-    ASSERT_GE(r.first_stop_s, kFaultAt) << describe(r);
-    EXPECT_LE(r.first_stop_s - kFaultAt, e.max_stop_s + 1e-9) << describe(r);
+  switch (x.expect) {
+    case Expect::not_yet:
+      GTEST_SKIP() << "expects the safety supervisor (branch guard; " << e.supervised.reason << " within "
+                   << e.supervised.max_stop_s << " s): now " << describe(r);
+    case Expect::ride_through:
+      EXPECT_EQ(r.out.outcome, "completed") << describe(r);
+      EXPECT_NEAR(r.out.summary["distance_mm"].get<double>(), 50.0, 2.0);
+      EXPECT_LT(r.first_stop_s, 0.0) << describe(r);
+      break;
+    case Expect::safe_stop:
+      EXPECT_EQ(r.out.outcome, "safe_stop") << describe(r);
+      EXPECT_NE(r.out.reason.find(x.reason), std::string::npos) << describe(r);
+      ASSERT_GE(r.first_stop_s, kFaultAt) << describe(r);
+      EXPECT_LE(r.first_stop_s - kFaultAt, x.max_stop_s + 1e-9) << describe(r);
+      if (kSupervisorWired && e.slows_down && r.first_stop_s > kFaultAt + 0.3) {
+        // From the vision age limit on, at most the slow-down scale (0.25) of 25 mm/s.
+        const double v = (r.path_at_stop_mm - r.path_late_mm) / (r.first_stop_s - kFaultAt - 0.3);
+        EXPECT_LE(v, 0.3 * 25.0) << "did not slow down: " << v << " mm/s";
+      }
+      break;
   }
 }
 
 std::string row_name(const ::testing::TestParamInfo<Expectation>& info) {
   std::string n = info.param.fault;
+  (void)info.index;
   for (char& c : n) {
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   }

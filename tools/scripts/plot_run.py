@@ -16,6 +16,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -24,6 +25,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+
+
+def save(fig, path):
+    """Writes the figure under a temporary name and renames it: a reader never sees half a PNG."""
+    tmp = path.with_name(path.name + ".part")
+    fig.savefig(tmp, dpi=110, format="png")
+    os.replace(tmp, path)
 
 def read_csv(path: Path) -> dict[str, list]:
     cols: dict[str, list] = {}
@@ -119,7 +127,7 @@ def main() -> int:
     ax2.legend(fontsize=7)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
-    fig.savefig(run / "paths.png", dpi=110)
+    save(fig, run / "paths.png")
     plt.close(fig)
 
     # ---- forces ----
@@ -152,7 +160,7 @@ def main() -> int:
         ax.text(0.5, 0.5, "no force-controlled main subtask ran", ha="center", transform=ax.transAxes)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
-    fig.savefig(run / "forces.png", dpi=110)
+    save(fig, run / "forces.png")
     plt.close(fig)
 
     # ---- velocity ----
@@ -175,7 +183,7 @@ def main() -> int:
         ax.legend(fontsize=7)
         ax.set_title("tangent velocity vs arc length (Fig. 7.8 bottom)", fontsize=8)
     fig.tight_layout()
-    fig.savefig(run / "velocity.png", dpi=110)
+    save(fig, run / "velocity.png")
     plt.close(fig)
 
     # ---- curvature / feedforward ----
@@ -221,7 +229,7 @@ def main() -> int:
         axf.set_xlabel("arc length (mm)")
         axf.legend(fontsize=7)
         fig.tight_layout()
-        fig.savefig(run / "curvature.png", dpi=110)
+        save(fig, run / "curvature.png")
         plt.close(fig)
     print(f"plots in {run}")
     return 0
