@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The visforce test command (README): installs what is missing, then configures, builds and
-# tests every preset — host, host-asan, host-tsan (unit, scenario and timing tests) and
-# cortex-m7 (cross build with the size and no-heap checks, QEMU boot) — and gives each libFuzzer
-# target a short run (step `fuzz`: FUZZ_CI_SECONDS each, default 15; skipped with a message when
-# clang with libFuzzer is not installed).
+# tests every preset — host and host-asan (unit, scenario and timing tests), host-tsan (the
+# tests that run threads) and cortex-m7 (cross build with the size and no-heap checks, QEMU) —
+# and gives each libFuzzer target a short run (step `fuzz`: FUZZ_CI_SECONDS each, default 15;
+# skipped with a message when clang with libFuzzer is not installed).
 #
 #   tools/test.sh                 all presets and the fuzz step
 #   tools/test.sh host cortex-m7  only these presets
