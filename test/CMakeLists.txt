@@ -9,7 +9,7 @@ set(VISFORCE_SANITIZER "" CACHE STRING "Sanitizer of this build (address, thread
 # the emulator's real-time scheduler): labelled `threads`, built by `visforce_thread_tests`.
 # ThreadSanitizer (preset host-tsan) builds and runs just these; the single-threaded rest gains
 # nothing from it and is covered by host and host-asan.
-set(VISFORCE_THREAD_TESTS unit_rt unit_hal_interfaces unit_support unit_hal_posix scenario_emu fault_emu)
+set(VISFORCE_THREAD_TESTS unit_rt unit_hal_interfaces unit_support unit_hal_posix scenario_emu)
 add_custom_target(visforce_thread_tests)
 
 add_subdirectory(support)
