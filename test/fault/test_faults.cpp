@@ -1,6 +1,6 @@
 // One closed-loop run per fault kind (lockstep, seeded, short): sine_feedforward (§6.5, vision
-// and force contour following at 25 mm/s) shortened to 50 mm of following, which starts at about
-// 5.2 s; each fault begins at 5.6 s, during the following. The expected outcomes are in ONE table
+// and force contour following at 25 mm/s) shortened to 50 mm of following in the main subtask, which starts at about
+// 7.45 s (after a 100 mm lead-in); each fault begins at 7.8 s, during the following. The expected outcomes are in ONE table
 // (kExpectations): ride-through where the design allows it, a named safe stop within a stated
 // time otherwise. docs/safety.md ("Emulator fault tests") lists the same rows.
 //
@@ -30,8 +30,8 @@ namespace {
 /// Flip when the SafetySupervisor drives the control partition's stops (branch guard).
 constexpr bool kSupervisorWired = false;
 
-constexpr double kFaultAt = 5.6;  // s, during the following (it starts at about 5.2 s)
-const char* const kAt = "@5.6";
+constexpr double kFaultAt = 7.8;  // s, in the main subtask (it starts at about 7.45 s, after the 100 mm lead-in)
+const char* const kAt = "@7.8";
 const char* const kShort = "task.until.relative_distance=50";
 
 enum class Expect { ride_through, safe_stop, not_yet };
@@ -247,26 +247,26 @@ double mean_of(const std::string& csv, const std::string& column, double t0, dou
 TEST(Faults, BiasDriftShiftsTheTrueForceByTheDrift) {
   // The firmware regulates the MEASURED force; a bias drifting by 5 N/s on the sensor's y axis
   // (the contact normal here) moves the TRUE force by the drift, undetected (docs/safety.md).
-  // Over 6.9-7.2 s the bias is 5 N/s × (7.05 − 5.6) s ≈ 7.3 N.
+  // Over 9.1-9.4 s the bias is 5 N/s × (9.25 − 7.8) s ≈ 7.3 N.
   const CliRun nominal = run_cli("drift_nominal", {});
-  const CliRun drift = run_cli("drift", {"--fault", "ft_drift:n_per_s=5,axis=1@5.6"});
+  const CliRun drift = run_cli("drift", {"--fault", "ft_drift:n_per_s=5,axis=1@7.8"});
   ASSERT_EQ(nominal.summary["outcome"], "completed");
   ASSERT_EQ(drift.summary["outcome"], "completed") << drift.summary["reason"];
   EXPECT_GT(drift.summary["faults"]["ft_drift"]["injected"].get<int>(), 100);
-  const double measured_nom = mean_of(nominal.dir + "/control.csv", "Fy", 6.9, 7.2);
-  const double measured_drift = mean_of(drift.dir + "/control.csv", "Fy", 6.9, 7.2);
+  const double measured_nom = mean_of(nominal.dir + "/control.csv", "Fy", 9.1, 9.4);
+  const double measured_drift = mean_of(drift.dir + "/control.csv", "Fy", 9.1, 9.4);
   EXPECT_NEAR(measured_drift, measured_nom, 1.5);  // the measurement is held at the set-point
-  const double true_nom = mean_of(nominal.dir + "/world.csv", "Fn", 6.9, 7.2);
-  const double true_drift = mean_of(drift.dir + "/world.csv", "Fn", 6.9, 7.2);
-  EXPECT_NEAR(std::fabs(true_drift - true_nom), 5.0 * (7.05 - kFaultAt), 1.5) << true_nom << " → " << true_drift;
+  const double true_nom = mean_of(nominal.dir + "/world.csv", "Fn", 9.1, 9.4);
+  const double true_drift = mean_of(drift.dir + "/world.csv", "Fn", 9.1, 9.4);
+  EXPECT_NEAR(std::fabs(true_drift - true_nom), 5.0 * (9.25 - kFaultAt), 1.5) << true_nom << " → " << true_drift;
   std::filesystem::remove_all(nominal.dir);
   std::filesystem::remove_all(drift.dir);
 }
 
 TEST(Faults, SameSeedSameFaults) {
-  const CliRun a = run_cli("seed_a", {"--fault", "can_drop:0.2@5.6"});
-  const CliRun b = run_cli("seed_b", {"--fault", "can_drop:0.2@5.6"});
-  const CliRun c = run_cli("seed_c", {"--fault", "can_drop:0.2@5.6", "--seed", "7"});
+  const CliRun a = run_cli("seed_a", {"--fault", "can_drop:0.2@7.8"});
+  const CliRun b = run_cli("seed_b", {"--fault", "can_drop:0.2@7.8"});
+  const CliRun c = run_cli("seed_c", {"--fault", "can_drop:0.2@7.8", "--seed", "7"});
   EXPECT_EQ(emu::deterministic_summary(a.summary), emu::deterministic_summary(b.summary));
   EXPECT_GT(a.summary["faults"]["can_drop"]["injected"].get<int>(), 0);
   EXPECT_NE(a.summary["faults"]["can_drop"]["injected"], c.summary["faults"]["can_drop"]["injected"]);
@@ -275,7 +275,7 @@ TEST(Faults, SameSeedSameFaults) {
 
 TEST(Faults, WindowEndsTheFault) {
   // A bus-off with an end restarts the controller; frames dropped only inside the window.
-  const FaultRun r = run_fault("can_drop:rate=1@5.6-5.62", "can_drop", {kShort});
+  const FaultRun r = run_fault("can_drop:rate=1@7.8-7.82", "can_drop", {kShort});
   ASSERT_EQ(r.out.outcome, "completed") << describe(r);
   EXPECT_GE(r.injected, 2u);
   EXPECT_LE(r.injected, 6u);  // ~3 frames per 10 ms cycle while the replies still come
@@ -286,7 +286,7 @@ TEST(Faults, OverloadBecomesTheStageMonitorKeys) {
   // monitors' timing.inject keys (branch guard).
   const std::string dir = temp_run_dir("fault_overload");
   RunRequest q;
-  q.sets = emu::fault_overrides("overload:control.force=20000@5.6-5.8");
+  q.sets = emu::fault_overrides("overload:control.force=20000@7.8-8");
   q.sets.push_back(kShort);
   emu::RunOutcome out;
   try {
