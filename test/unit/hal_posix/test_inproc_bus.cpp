@@ -228,3 +228,135 @@ TEST(InProcessCanBus, DelayFaultDeliversLate) {
 }
 
 }  // namespace
+
+// ---- windowed fault rules (the emulator's fault injection, host_emu/faults) ----
+
+namespace {
+
+using visforce::TimeUs;
+using namespace visforce::hal;
+using namespace visforce::hal::posix;
+
+// Sends `n` frames from `tx`, one every 1 ms from t0, and returns the ids `rx` received.
+std::vector<std::uint32_t> send_series(InProcessCanBus& bus, InProcessCanBus::Node& tx, InProcessCanBus::Node& rx,
+                                       TimeUs t0, int n) {
+  std::vector<std::uint32_t> got;
+  for (int i = 0; i < n; ++i) {
+    const TimeUs t = t0 + 1000 * i;
+    bus.advance_to(t);
+    EXPECT_EQ(tx.send(sff(0x100u + static_cast<std::uint32_t>(i)), t + 900), HalStatus::ok);
+    bus.advance_to(t + 999);
+    for (CanFrame f; rx.receive(f) == HalStatus::ok;) {
+      if (!f.is_error()) got.push_back(f.can_id);
+    }
+  }
+  return got;
+}
+
+TEST(InProcessCanBusRules, BurstLosesConsecutiveFramesFromTheWindowStartAndRepeats) {
+  InProcessCanBus bus({});
+  auto& a = bus.attach("a");
+  auto& b = bus.attach("b");
+  CanFaultRule r;
+  r.kind = CanFaultRule::Kind::burst;
+  r.burst_frames = 3;
+  r.burst_period_us = 10'000;
+  r.from_us = 5'000;
+  r.to_us = 30'000;
+  const std::size_t idx = bus.add_fault_rule(r);
+  const auto got = send_series(bus, a, b, 0, 40);
+  // Lost: frames 5, 6, 7 (burst at 5 ms), 15, 16, 17 (15 ms), 25, 26, 27 (25 ms); none after 30 ms.
+  std::vector<std::uint32_t> expected;
+  for (int i = 0; i < 40; ++i) {
+    const bool lost = (i >= 5 && i <= 7) || (i >= 15 && i <= 17) || (i >= 25 && i <= 27);
+    if (!lost) expected.push_back(0x100u + static_cast<std::uint32_t>(i));
+  }
+  EXPECT_EQ(got, expected);
+  EXPECT_EQ(bus.fault_rule(idx).injected, 9u);
+}
+
+TEST(InProcessCanBusRules, DropCountAndSenderFilter) {
+  InProcessCanBus bus({});
+  auto& a = bus.attach("a");
+  auto& b = bus.attach("b");
+  CanFaultRule r;
+  r.kind = CanFaultRule::Kind::drop;
+  r.rate = 1.0;
+  r.max_count = 2;
+  r.sender = "b";  // frames from a are never touched
+  bus.add_fault_rule(r);
+  EXPECT_EQ(send_series(bus, a, b, 0, 5).size(), 5u);
+  EXPECT_EQ(send_series(bus, b, a, 10'000, 5).size(), 3u);  // the first two from b lost, then the count is spent
+}
+
+TEST(InProcessCanBusRules, WrongIdReaddressesAndDelayDelays) {
+  InProcessCanBus bus({});
+  auto& a = bus.attach("a");
+  auto& b = bus.attach("b");
+  CanFaultRule w;
+  w.kind = CanFaultRule::Kind::wrong_id;
+  w.wrong_id = 0x7AB;
+  w.from_us = 0;
+  w.to_us = 500;
+  bus.add_fault_rule(w);
+  CanFaultRule d;
+  d.kind = CanFaultRule::Kind::delay;
+  d.delay_us = 5'000;
+  d.from_us = 2'000;
+  d.to_us = 3'000;
+  bus.add_fault_rule(d);
+  const auto got = send_series(bus, a, b, 0, 2);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0], 0x7ABu);  // sent at 0: re-addressed
+  EXPECT_EQ(got[1], 0x101u);  // sent at 1 ms: after the window
+  bus.advance_to(2'000);
+  ASSERT_EQ(a.send(sff(0x200), 2'900), HalStatus::ok);
+  bus.advance_to(6'000);
+  CanFrame f;
+  EXPECT_EQ(b.receive(f), HalStatus::empty);  // held 5 ms
+  bus.advance_to(8'000);
+  ASSERT_EQ(b.receive(f), HalStatus::ok);
+  EXPECT_EQ(f.can_id, 0x200u);
+  EXPECT_GE(f.timestamp_us, 7'000);
+}
+
+TEST(InProcessCanBusRules, ScheduledBusOffHappensOnTimeAndRestartsAtTheWindowEnd) {
+  InProcessCanBus bus({});
+  auto& a = bus.attach("a");
+  bus.attach("b");
+  bus.schedule_bus_off(a, 10'000, 5'000);
+  ASSERT_TRUE(bus.next_event_us().has_value());
+  EXPECT_EQ(*bus.next_event_us(), 10'000);
+  bus.advance_to(9'999);
+  EXPECT_EQ(a.state(), CanBusState::error_active);
+  bus.advance_to(10'000);
+  EXPECT_EQ(a.state(), CanBusState::bus_off);
+  EXPECT_EQ(a.send(sff(0x1), 20'000), HalStatus::bus_off);
+  EXPECT_EQ(bus.bus_offs_injected(), 1u);
+  bus.advance_to(15'000);
+  EXPECT_EQ(a.state(), CanBusState::error_active);
+  EXPECT_EQ(a.send(sff(0x1), 20'000), HalStatus::ok);
+}
+
+TEST(InProcessCanBusRules, RulesDoNotChangeTheDrawsOfTheConfigFaults) {
+  // CanFaultConfig's generator is the bus seed's alone: adding a rule (here one that never
+  // hits) leaves the same frames dropped.
+  auto run = [](bool with_rule) {
+    InProcessCanBus::Config cfg;
+    cfg.seed = 5;
+    cfg.faults.drop_rate = 0.3;
+    InProcessCanBus bus(cfg);
+    auto& a = bus.attach("a");
+    auto& b = bus.attach("b");
+    if (with_rule) {
+      CanFaultRule r;
+      r.kind = CanFaultRule::Kind::drop;
+      r.rate = 0.0;
+      bus.add_fault_rule(r);
+    }
+    return send_series(bus, a, b, 0, 50);
+  };
+  EXPECT_EQ(run(false), run(true));
+}
+
+}  // namespace
