@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,33 @@ const Expectation kExpectations[] = {
 };
 // clang-format on
 
+// A CSV log of a run: the header's column names and the rows' fields.
+struct Csv {
+  std::vector<std::string> head;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t column(const std::string& name) const {
+    const auto it = std::find(head.begin(), head.end(), name);
+    if (it == head.end()) throw std::runtime_error("no column " + name);
+    return static_cast<std::size_t>(it - head.begin());
+  }
+};
+
+Csv read_csv(const std::string& path) {
+  Csv c;
+  const std::vector<std::string> lines = lines_of(read_file(path));
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    std::vector<std::string> f;
+    std::istringstream in(lines[i]);
+    for (std::string x; std::getline(in, x, ',');) f.push_back(x);
+    if (i == 0) {
+      c.head = f;
+    } else {
+      c.rows.push_back(f);
+    }
+  }
+  return c;
+}
+
 struct FaultRun {
   emu::RunOutcome out;
   double first_stop_s = -1.0;  // first control step in phase `stopped`
@@ -107,19 +135,11 @@ FaultRun run_fault(const std::string& fault, const std::string& kind, const std:
   q.sets.insert(q.sets.end(), extra_sets.begin(), extra_sets.end());
   FaultRun r;
   r.out = run_scenario_into("sine_feedforward", dir, q);
-  const std::vector<std::string> rows = lines_of(read_file(dir + "/control.csv"));
-  std::vector<std::string> head;
-  {
-    std::istringstream in(rows.at(0));
-    for (std::string c; std::getline(in, c, ',');) head.push_back(c);
-  }
-  const auto path_col = static_cast<std::size_t>(std::find(head.begin(), head.end(), "path_mm") - head.begin());
-  for (std::size_t i = 1; i < rows.size(); ++i) {
-    std::istringstream in(rows[i]);
-    std::vector<std::string> f;
-    for (std::string c; std::getline(in, c, ',');) f.push_back(c);
+  const Csv log = read_csv(dir + "/control.csv");
+  const std::size_t path_col = log.column("path_mm");
+  for (const std::vector<std::string>& f : log.rows) {
     const double t = std::stod(f.at(0));
-    const double path = path_col < f.size() ? std::stod(f[path_col]) : 0.0;
+    const double path = std::stod(f.at(path_col));
     if (t <= kFaultAt) r.path_at_fault_mm = path;
     if (t <= kFaultAt + 0.3) r.path_late_mm = path;
     if (f.at(1) == "stopped") {
@@ -222,19 +242,11 @@ CliRun run_cli(const std::string& tag, const std::vector<std::string>& args) {
 
 // Mean of a column of a run's CSV over t0 <= t_s < t1.
 double mean_of(const std::string& csv, const std::string& column, double t0, double t1) {
-  const std::vector<std::string> rows = lines_of(read_file(csv));
-  std::vector<std::string> head;
-  {
-    std::istringstream in(rows.at(0));
-    for (std::string c; std::getline(in, c, ',');) head.push_back(c);
-  }
-  const auto col = static_cast<std::size_t>(std::find(head.begin(), head.end(), column) - head.begin());
+  const Csv log = read_csv(csv);
+  const std::size_t col = log.column(column);
   double sum = 0.0;
   int n = 0;
-  for (std::size_t i = 1; i < rows.size(); ++i) {
-    std::istringstream in(rows[i]);
-    std::vector<std::string> f;
-    for (std::string c; std::getline(in, c, ',');) f.push_back(c);
+  for (const std::vector<std::string>& f : log.rows) {
     const double t = std::stod(f.at(0));
     if (t >= t0 && t < t1) {
       sum += std::stod(f.at(col));
