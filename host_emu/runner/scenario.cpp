@@ -1,8 +1,10 @@
 #include "runner/scenario.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -67,9 +69,28 @@ class Reader {
     const toml::node* n = use(key);
     if (n == nullptr) return;
     if (auto v = n->value<std::int64_t>()) {
+      if (*v < std::numeric_limits<int>::min() || *v > std::numeric_limits<int>::max()) fail(key, "integer out of range");
       out = static_cast<int>(*v);
     } else {
       fail(key, "expected an integer");
+    }
+  }
+  /// A whole number >= 0 (seeds).
+  void unsigned_integer(const std::string& key, std::uint64_t& out) {
+    const toml::node* n = use(key);
+    if (n == nullptr) return;
+    const auto v = n->value<std::int64_t>();
+    if (!v) fail(key, "expected an integer");
+    if (*v < 0) fail(key, "must be >= 0");
+    out = static_cast<std::uint64_t>(*v);
+  }
+  /// `value` (read from `key`) must lie in [lo, hi]; with `nan_ok`, NaN ("the default") passes.
+  void range(const std::string& key, double value, double lo, double hi, bool nan_ok = false) const {
+    if (nan_ok && std::isnan(value)) return;
+    if (!(value >= lo && value <= hi)) {
+      std::ostringstream m;
+      m << "must be in [" << lo << ", " << hi << "], found " << value;
+      fail(key, m.str());
     }
   }
   void boolean(const std::string& key, bool& out) {
@@ -264,6 +285,10 @@ void read_camera(Reader& r, const std::string& p, CameraSpec& out, bool calibrat
   }
   const auto win = r.numbers(p + ".window", 2);
   if (!win.empty()) {
+    // The emulated grabber holds at most the XC55bb's full 640 × 480 frame.
+    r.range(p + ".window", win[0], 8.0, 640.0);
+    r.range(p + ".window", win[1], 8.0, 480.0);
+    if (win[0] != std::floor(win[0]) || win[1] != std::floor(win[1])) r.fail(p + ".window", "expected whole pixels");
     out.window_w = static_cast<int>(win[0]);
     out.window_h = static_cast<int>(win[1]);
   }
@@ -294,6 +319,31 @@ void set_value(toml::table& root, const std::string& key, const std::string& val
     parsed.insert_or_assign("v", value);  // a bare word: a string
   }
   t->insert_or_assign(parts.back(), *parsed.get("v"));
+}
+
+// Values whose nonsense would not fail later but hang a run, overflow a conversion or divide by
+// zero: the limits are far outside any real set-up, not tuning.
+void check_ranges(const Reader& r, const Scenario& s) {
+  const RunnerSpec& n = s.runner;
+  r.range("scenario.duration_s", n.duration_s, 1e-3, 1e5);
+  r.range("runner.physics_rate_hz", n.physics_rate_hz, 1000.0, 1e6);
+  r.range("runner.vision_delay_ms", n.vision_delay_ms, 0.0, 1e4, true);
+  r.range("runner.grab_ms", n.grab_ms, 0.0, 1e4, true);
+  r.range("runner.can_bitrate", n.can_bitrate, 1e4, 1e6);
+  r.range("runner.tail_s", n.tail_s, 0.0, 1e3);
+  const FirmwareSpec& f = s.firmware;
+  r.range("firmware.control_rate_hz", f.control_rate_hz, 1.0, 1e4);
+  r.range("firmware.force_filter_hz", f.force_filter_hz, 1e-3, 0.5 * f.control_rate_hz);
+  r.range("firmware.tare_samples", f.tare_samples, 1, 65535);
+  r.range("firmware.max_missing_samples", f.max_missing_samples, 1, 65535);
+  r.range("firmware.max_feature_age_ms", f.max_feature_age_ms, 0.0, 1e6);
+  r.range("firmware.startup_timeout_s", f.startup_timeout_s, 1e-3, 1e4);
+  r.range("firmware.vision.rate_hz", f.vision_rate_hz, 0.1, 1000.0, true);
+  r.range("plant.camera.rate_hz", s.camera.rate_hz, 0.1, 1000.0, true);
+  r.range("firmware.vision.n_lines", f.n_lines, 1, 1000);
+  r.range("firmware.vision.line_spacing", f.line_spacing, 1, 1000);
+  r.range("firmware.vision.search_half_width", f.search_half_width, 1, 1000);
+  r.range("firmware.vision.min_points", f.min_points, 1, 1000);
 }
 
 // [faults.KIND]: parameters and the window (from_s, to_s), checked against fault_kinds().
@@ -422,9 +472,7 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   r.string("scenario.description", s.description);
   r.string("scenario.book", s.book);
   r.number("scenario.duration_s", s.runner.duration_s);
-  int seed = static_cast<int>(s.runner.seed);
-  r.integer("scenario.seed", seed);
-  s.runner.seed = static_cast<std::uint64_t>(seed);
+  r.unsigned_integer("scenario.seed", s.runner.seed);
   if (s.name.empty()) r.fail("scenario.name", "missing");
 
   r.number("runner.physics_rate_hz", s.runner.physics_rate_hz);
@@ -545,6 +593,7 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
     }
   }
   if (s.task.program.empty()) r.fail("task.program", "missing");
+  check_ranges(r, s);
   if (const toml::table* faults = r.table("faults")) s.faults = read_faults(*faults, r);
   r.check_all_read();
   return s;

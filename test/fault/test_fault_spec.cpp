@@ -104,5 +104,19 @@ TEST(FaultScenarioKeys, LoaderErrorsNameTheKey) {
   EXPECT_NE(load_error({"faults.can_drop.from_s=-1"}).find(">= 0"), std::string::npos);
 }
 
+TEST(ScenarioLoaderFuzzFindings, ValuesThatWouldOverflowOrHangAreErrors) {
+  // Found by fuzz_scenario: a window of 1e300 pixels was converted to int (UB).
+  EXPECT_NE(load_error({"plant.camera.window=[1e300, 64]"}).find("plant.camera.window: must be in [8, 640]"), std::string::npos);
+  EXPECT_NE(load_error({"plant.camera.window=[64.5, 64]"}).find("whole pixels"), std::string::npos);
+  EXPECT_NE(load_error({"scenario.duration_s=inf"}).find("scenario.duration_s: must be in"), std::string::npos);
+  EXPECT_NE(load_error({"scenario.duration_s=nan"}).find("scenario.duration_s"), std::string::npos);
+  EXPECT_NE(load_error({"runner.can_bitrate=1e12"}).find("runner.can_bitrate"), std::string::npos);
+  EXPECT_NE(load_error({"firmware.tare_samples=70000"}).find("firmware.tare_samples"), std::string::npos);
+  EXPECT_NE(load_error({"firmware.tare_samples=9999999999"}).find("integer out of range"), std::string::npos);
+  EXPECT_NE(load_error({"scenario.seed=-3"}).find("scenario.seed: must be >= 0"), std::string::npos);
+  EXPECT_EQ(load_with({"scenario.seed=12345678901"}).runner.seed, 12345678901ull);
+  EXPECT_EQ(load_error({"plant.camera.window=[64, 48]"}), "");
+}
+
 }  // namespace
 }  // namespace visforce::test
