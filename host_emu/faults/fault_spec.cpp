@@ -185,14 +185,14 @@ std::vector<std::string> fault_overrides(const std::string& arg) {
   std::vector<std::string> out;
   if (kind == "overload") {
     // overload:PARTITION.STAGE=US[,PARTITION.STAGE=US...] → the stage monitors' timing keys.
-    if (args.empty()) throw FaultError("--fault " + arg + ": overload needs PARTITION.STAGE=US (e.g. overload:control.force=300)");
+    if (args.empty()) throw FaultError("--fault " + arg + ": overload needs PARTITION.STAGE=US (e.g. overload:control.hybrid_controller=300)");
     for (const std::string& item : split(args, ',')) {
       const auto eq = item.find('=');
       if (eq == std::string::npos) throw FaultError("--fault " + arg + ": expected PARTITION.STAGE=US, found '" + item + "'");
       const std::string stage = item.substr(0, eq);
       const auto dot = stage.find('.');
       if (dot == std::string::npos || dot == 0 || dot + 1 == stage.size() || stage.find('.', dot + 1) != std::string::npos) {
-        throw FaultError("--fault " + arg + ": expected PARTITION.STAGE (e.g. control.force), found '" + stage + "'");
+        throw FaultError("--fault " + arg + ": expected PARTITION.STAGE (e.g. control.hybrid_controller), found '" + stage + "'");
       }
       const std::string partition = stage.substr(0, dot);
       if (partition != "control" && partition != "vision") {

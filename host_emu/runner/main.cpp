@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   run->add_option("--set", sets, "override any scenario value: key=value (TOML value); task.<axis>.<field>=v edits the main subtask");
   run->add_option("--fault", faults,
                   "inject a fault: KIND[:ARGS][@FROM[-TO]], e.g. can_drop:0.05, ft_stuck@3, cam_black@4-6, "
-                  "overload:control.force=300@2-4 (docs/user-guide.md, Faults); repeatable");
+                  "overload:control.hybrid_controller=300@2-4 (docs/user-guide.md, Faults); repeatable");
   run->add_flag("--no-plots", no_plots, "do not run the plot script");
   run->add_flag("--quiet", quiet, "no progress line");
   run->add_option("--extra-control-us", extra_control, "lockstep: extra execution time charged to every control step");

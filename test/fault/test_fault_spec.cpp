@@ -37,14 +37,14 @@ TEST(FaultSyntax, MainParameterWindowAndPairs) {
 }
 
 TEST(FaultSyntax, OverloadBecomesTimingInjectKeys) {
-  EXPECT_EQ(fault_overrides("overload:control.force=300@2-4"),
-            (V{"timing.inject.control.force_us=300", "timing.inject.from_s=2", "timing.inject.to_s=4"}));
-  EXPECT_EQ(fault_overrides("overload:control.force=300,vision.scan=2000"),
-            (V{"timing.inject.control.force_us=300", "timing.inject.vision.scan_us=2000"}));
+  EXPECT_EQ(fault_overrides("overload:control.hybrid_controller=300@2-4"),
+            (V{"timing.inject.control.hybrid_controller_us=300", "timing.inject.from_s=2", "timing.inject.to_s=4"}));
+  EXPECT_EQ(fault_overrides("overload:control.hybrid_controller=300,vision.isef_scan=2000"),
+            (V{"timing.inject.control.hybrid_controller_us=300", "timing.inject.vision.isef_scan_us=2000"}));
   EXPECT_NE(error_of("overload").find("PARTITION.STAGE=US"), std::string::npos);
   EXPECT_NE(error_of("overload:force=3").find("PARTITION.STAGE"), std::string::npos);
   EXPECT_NE(error_of("overload:motion.force=3").find("control or vision"), std::string::npos);
-  EXPECT_NE(error_of("overload:control.force=-3").find("whole microseconds"), std::string::npos);
+  EXPECT_NE(error_of("overload:control.outputs=-3").find("whole microseconds"), std::string::npos);
 }
 
 TEST(FaultSyntax, ErrorsNameTheProblem) {

@@ -293,22 +293,26 @@ TEST(Faults, WindowEndsTheFault) {
   EXPECT_LE(r.injected, 6u);  // ~3 frames per 10 ms cycle while the replies still come
 }
 
-TEST(Faults, OverloadBecomesTheStageMonitorKeys) {
-  // The translation is checked in test_fault_spec.cpp; here the run, which needs the stage
-  // monitors' timing.inject keys (branch guard).
+TEST(Faults, OverloadTripsTheTimingMonitor) {
+  // The translation is checked in test_fault_spec.cpp; the run needs the stage monitors'
+  // timing.inject keys (branch guard; stage names of rt::kControlBudget). 20 ms more in the
+  // hybrid controller stage of a 10 ms cycle for 0.2 s: five consecutive overruns end in the
+  // degradation policy's safe stop (docs/timing.md, docs/safety.md `timing_overrun`).
   const std::string dir = temp_run_dir("fault_overload");
   RunRequest q;
-  q.sets = emu::fault_overrides("overload:control.force=20000@7.8-8");
+  q.sets = emu::fault_overrides("overload:control.hybrid_controller=20000@7.8-8");
   q.sets.push_back(kShort);
   emu::RunOutcome out;
   try {
     out = run_scenario_into("sine_feedforward", dir, q);
   } catch (const emu::ScenarioError& e) {
     std::filesystem::remove_all(dir);
-    GTEST_SKIP() << "needs the stage monitors' timing.inject keys (branch guard): " << e.what();
+    if (!kSupervisorWired) GTEST_SKIP() << "needs the stage monitors' timing.inject keys (branch guard): " << e.what();
+    FAIL() << e.what();
   }
   std::filesystem::remove_all(dir);
-  // 20 ms extra in a 10 ms control period: the deadline monitor must see it.
+  EXPECT_EQ(out.outcome, "safe_stop") << out.reason;
+  EXPECT_NE(out.reason.find("timing_overrun"), std::string::npos) << out.reason;
   EXPECT_GT(out.summary["timing"]["control"]["deadline_misses"].get<int>(), 0);
 }
 
