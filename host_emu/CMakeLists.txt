@@ -5,4 +5,5 @@
 add_subdirectory(plant)
 add_subdirectory(sensors)
 add_subdirectory(faults)
+add_subdirectory(pil)
 add_subdirectory(runner)

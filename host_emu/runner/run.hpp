@@ -41,6 +41,7 @@ struct RunOptions {
   /// at the next control step (lockstep) or poll (real time, 20 ms), flushes its logs and writes
   /// its summary with outcome "interrupted".
   const std::atomic<int>* interrupt = nullptr;
+  std::string record_io_dir;          ///< lockstep: record the partitions' I/O here (host_emu/pil)
 };
 
 struct RunOutcome {
