@@ -4,5 +4,6 @@
 # visforce::emu.
 add_subdirectory(plant)
 add_subdirectory(sensors)
+add_subdirectory(faults)
 add_subdirectory(pil)
 add_subdirectory(runner)

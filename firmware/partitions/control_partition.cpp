@@ -236,8 +236,7 @@ safety::SafetyInputs ControlPartition::safety_inputs(TimeUs now, const Twist& V_
   in.qdot = qdot_;
   in.V_tf_cmd = V_tf_cmd;
   in.qdot_cmd = qdot_cmd;
-  in.vision.have = vision_info_.status != rt::ReadStatus::no_data;
-  in.vision.age_us = vision_info_.age;
+  in.vision = vision_input(now);
   in.can_state = hal_.can.state();
   in.encoder_status = encoder_status_;
   // The drive layer trips itself on encoder and output errors; the supervisor has its own
@@ -278,6 +277,7 @@ void ControlPartition::supervise(TimeUs now, const safety::SafetyInputs& in) {
 
 void ControlPartition::enter_subtask(std::uint8_t index, TimeUs now) {
   active_ = index;
+  vision_measured_us_ = now;
   spec_ = &cfg_.program->subtasks[index];
   work_spec_ = *spec_;
   entered_ = true;
@@ -306,6 +306,7 @@ void ControlPartition::set_task_limits(TimeUs now) {
   if (hooks_ != nullptr && hooks_->safety_limits != nullptr) hooks_->safety_limits(cfg_, *spec_, limits);
   if (ss.subtask_set[active_]) limits = ss.subtask[active_];
   supervisor_.set_task_limits(limits, now);
+  vision_measurement_required_ = limits.vision.required && limits.vision.measurement_required;
   vision_stale_logged_ = false;
 }
 
@@ -324,14 +325,28 @@ void ControlPartition::log_vision_use(TimeUs now) {
   push_event(e);
 }
 
+safety::VisionInput ControlPartition::vision_input(TimeUs now) const {
+  safety::VisionInput in;
+  in.have = vision_info_.status != rt::ReadStatus::no_data;
+  in.age_us = vision_info_.age;
+  // Where the task needs measurements (VisionPolicy::measurement_required), the age of what
+  // vision last measured, not of the last message: results that keep coming without a
+  // measurement (a black or saturated image, the contour out of view) age too.
+  if (vision_measurement_required_ && in.have && now - vision_measured_us_ > in.age_us) {
+    in.age_us = now - vision_measured_us_;
+  }
+  return in;
+}
+
 void ControlPartition::fill_vision_inputs(TimeUs now) {
   vision_info_ = ch_.vision.fetch(now, cfg_.control.controller.max_feature_age_us);
   const VisionResult& v = ch_.vision.value();
   // The task's vision policy first: a result it calls too old is not fed to the controller.
-  safety::VisionInput vin;
-  vin.have = vision_info_.status != rt::ReadStatus::no_data;
-  vin.age_us = vision_info_.age;
-  vision_use_ = supervisor_.judge_vision(vin);
+  if (vision_info_.status != rt::ReadStatus::no_data && v.subtask == active_ && v.status == VisionStatus::ok &&
+      v.exposure_us > vision_measured_us_) {
+    vision_measured_us_ = v.exposure_us;
+  }
+  vision_use_ = supervisor_.judge_vision(vision_input(now));
   const bool fresh = vision_use_ == safety::VisionUse::use || vision_use_ == safety::VisionUse::not_required;
   const bool have = fresh && vision_info_.usable() && v.subtask == active_;
   for (int i = 0; i < tff::kAxisCount; ++i) {

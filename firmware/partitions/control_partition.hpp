@@ -124,6 +124,7 @@ class ControlPartition {
   void push_event(const PartitionEvent& e);
   void process_force(const hal::schunk::FtSample& sample, TimeUs now);
   void fill_vision_inputs(TimeUs now);
+  safety::VisionInput vision_input(TimeUs now) const;
   void apply_setpoint_scale(const Vec6& scale, double speed_scale);
   void log_vision_use(TimeUs now);
   /// Stamps the end of (a part of) stage `s`; returns the time since the previous stamp.
@@ -180,6 +181,11 @@ class ControlPartition {
   Twist V_tf_cmd_ = Twist::Zero();
   double ee_omega_z_ = 0.0;
   rt::ReadInfo vision_info_{};
+  /// Exposure time of the newest result that measured something (status ok) in this subtask,
+  /// or the subtask's entry: a result whose image gave no measurement (a black image, a lost
+  /// contour) is no fresher than that for the vision policy.
+  TimeUs vision_measured_us_ = 0;
+  bool vision_measurement_required_ = false;
   robot::JointVelocityCommand joint_cmd_{};
   JointVec qd_cmd_ = JointVec::Zero();
 

@@ -34,6 +34,11 @@ struct VisionPolicy {
   VisionStaleAction action = VisionStaleAction::hold;
   double slow_scale = 0.25;      ///< speed factor for slow_down, in (0, 1]
   TimeUs stop_age_us = 2'000'000;  ///< hold/slow_down that lasts this long trips too (0: never)
+  /// Results that measured nothing (a black image, the contour out of view) count as old as
+  /// the last one that did: for skills that cannot go on blind (contour following). Off for
+  /// searches, which wait for a feature to appear, and for the corner planner, which takes the
+  /// corner without contour data by design.
+  bool measurement_required = false;
 };
 
 struct ContactPolicy {
@@ -62,9 +67,12 @@ struct SupervisorConfig {
   double joint_margin_rad = 0.02;
   /// Measured joint velocities may exceed qdot_max by this factor (encoder differentiation).
   double measured_velocity_factor = 1.25;
-  /// The F/T sample is read once per 10 ms cycle and is about one cycle old; 25 ms rides through
-  /// one lost reply (≈ 20 ms) and trips on the second in a row.
-  TimeUs max_ft_age_us = 25'000;
+  /// The F/T sample is read once per 10 ms cycle and is about one cycle old. 60 ms rides through
+  /// up to five lost replies in a row and trips on the sixth: a bus losing 5 % of its frames
+  /// (about 14 % of the three-frame exchanges) then completes a 550 mm contour (issue 10), while
+  /// the force loop (K = 4 /s: a 250 ms time constant) never runs on a reading older than a
+  /// quarter of its time constant.
+  TimeUs max_ft_age_us = 60'000;
   double force_ceiling_n = kForceCeilingN;       ///< may be lowered, never raised
   double torque_ceiling_nmm = kTorqueCeilingNmm; ///< may be lowered, never raised
   double linear_speed_ceiling_mm_s = 250.0;      ///< task speed limits are clamped to these

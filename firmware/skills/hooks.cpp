@@ -225,9 +225,18 @@ void contact_following_limits(const partitions::FirmwareConfig&, const tff::Subt
   limits.contact.lost_after_us = 500'000;
 }
 
+/// Contour following also needs what vision measures: the feedforward and the camera's own
+/// servoing come from it, so a run of images without the contour (black, saturated, the contour
+/// lost) is stale vision.
+void contour_following_limits(const partitions::FirmwareConfig& config, const tff::SubtaskSpec& spec,
+                              safety::TaskLimits& limits) {
+  contact_following_limits(config, spec, limits);
+  limits.vision.measurement_required = true;
+}
+
 const SkillHooks kContourFollowing{
     "contour_following", &g_relation, &g_contour_vision, nullptr, nullptr, contour_control_finish,
-    contour_vision_enter, contour_vision_process, skill_event_name, contact_following_limits};
+    contour_vision_enter, contour_vision_process, skill_event_name, contour_following_limits};
 
 // ---------------- corners (chapter 7) ----------------
 

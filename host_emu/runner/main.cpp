@@ -1,11 +1,17 @@
 // visforce-emu: the host emulator's command line (docs/user-guide.md).
 //
 //   visforce-emu run SCENARIO.toml --out DIR [--realtime] [--seed N] [--set key=value ...]
+//                    [--fault KIND[:ARGS][@FROM[-TO]] ...]
 //   visforce-emu check SCENARIO.toml [--set key=value ...]
 //
 // Exit status: 0 when the run finished and wrote its outputs (whatever the task's outcome,
-// which summary.json and the last line report), 2 for a usage or scenario error, 1 otherwise.
+// which summary.json and the last line report), 2 for a usage or scenario error, 1 otherwise;
+// 130 (SIGINT) or 143 (SIGTERM) for an interrupted run, which still flushes its logs and writes
+// its summary (outcome "interrupted"). A second signal ends the process at once.
 
+#include <signal.h>
+
+#include <atomic>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -13,11 +19,27 @@
 
 #include <CLI/CLI.hpp>
 
+#include "faults/fault_spec.hpp"
 #include "runner/firmware_setup.hpp"
 #include "runner/run.hpp"
 #include "runner/scenario.hpp"
 
 namespace {
+
+std::atomic<int> g_interrupt{0};
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void on_interrupt(int sig) { g_interrupt.store(sig, std::memory_order_relaxed); }
+
+// SIGINT and SIGTERM ask the run to stop cleanly; SA_RESETHAND: the second one kills.
+void install_interrupt_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_interrupt;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 int check(const std::string& path, const std::vector<std::string>& sets) {
   using namespace visforce;
@@ -50,7 +72,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string scenario, out;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, faults;
   bool realtime = false, no_plots = false, quiet = false;
   std::uint64_t seed = 0;
   std::uint32_t extra_control = 0, extra_vision = 0;
@@ -61,6 +83,9 @@ int main(int argc, char** argv) {
   run->add_flag("--realtime", realtime, "partitions on periodic threads at their rates (default: lockstep, simulated time)");
   CLI::Option* seed_opt = run->add_option("--seed", seed, "random seed (camera and force noise, CAN faults); default: scenario.seed");
   run->add_option("--set", sets, "override any scenario value: key=value (TOML value); task.<axis>.<field>=v edits the main subtask");
+  run->add_option("--fault", faults,
+                  "inject a fault: KIND[:ARGS][@FROM[-TO]], e.g. can_drop:0.05, ft_stuck@3, cam_black@4-6, "
+                  "overload:control.hybrid_controller=300@2-4 (docs/user-guide.md, Faults); repeatable");
   run->add_flag("--no-plots", no_plots, "do not run the plot script");
   run->add_flag("--quiet", quiet, "no progress line");
   run->add_option("--extra-control-us", extra_control, "lockstep: extra execution time charged to every control step");
@@ -80,7 +105,13 @@ int main(int argc, char** argv) {
   }
   try {
     if (*chk) return check(check_scenario, check_sets);
-    const visforce::emu::Scenario s = visforce::emu::load_scenario(scenario, sets);
+    std::vector<std::string> overrides;
+    for (const std::string& f : faults) {
+      const std::vector<std::string> o = visforce::emu::fault_overrides(f);
+      overrides.insert(overrides.end(), o.begin(), o.end());
+    }
+    overrides.insert(overrides.end(), sets.begin(), sets.end());
+    const visforce::emu::Scenario s = visforce::emu::load_scenario(scenario, overrides);
     visforce::emu::RunOptions opt;
     opt.out_dir = out;
     opt.realtime = realtime;
@@ -89,6 +120,8 @@ int main(int argc, char** argv) {
     opt.progress = !quiet;
     opt.control_extra_us = extra_control;
     opt.vision_extra_us = extra_vision;
+    opt.interrupt = &g_interrupt;
+    install_interrupt_handlers();
     opt.record_io_dir = record_io;
     const visforce::emu::RunOutcome r = visforce::emu::run_scenario(s, opt);
     const auto& j = r.summary;
@@ -101,7 +134,11 @@ int main(int argc, char** argv) {
                   j["force"]["rms_error_N"].get<double>(), j["force"]["contact_lost_s"].get<double>());
     }
     std::printf("\n  outputs in %s\n", out.c_str());
+    if (r.outcome == "interrupted") return 128 + g_interrupt.load();
     return 0;
+  } catch (const visforce::emu::FaultError& e) {
+    std::fprintf(stderr, "visforce-emu: %s\n", e.what());
+    return 2;
   } catch (const visforce::emu::ScenarioError& e) {
     std::fprintf(stderr, "visforce-emu: %s\n", e.what());
     return 2;

@@ -1,5 +1,6 @@
 #include "runner/run.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -135,6 +136,7 @@ class Emulation {
     apply_skill_settings(s.firmware.skills, s.file);
     world_ = std::make_unique<World>(s, q0_);
     dev_ = std::make_unique<EmuDevices>(s, *world_);
+    world_->faults().attach(dev_->bus(), "firmware", dev_->sensor_node(), "schunk");
     setup_ = make_firmware_setup(s, world_->window(), start_contour_depth(s, *world_));
     ch_ = std::make_unique<partitions::Channels>();
     if (!opt.record_io_dir.empty()) {
@@ -231,8 +233,10 @@ class Emulation {
     }
     const ImageWindow& w = world_->window();
     if (c.complete_k < c.render_k && exposure(c.complete_k) + grab_us_ <= t) {
-      dev_->frames().complete_grab(exposure(c.complete_k), static_cast<std::uint16_t>(w.width),
-                                   static_cast<std::uint16_t>(w.height), static_cast<std::uint32_t>(w.width));
+      if (!world_->faults().camera().drop_frame(exposure(c.complete_k))) {  // cam_drop: the grabber loses it
+        dev_->frames().complete_grab(exposure(c.complete_k), static_cast<std::uint16_t>(w.width),
+                                     static_cast<std::uint16_t>(w.height), static_cast<std::uint32_t>(w.width));
+      }
       ++c.complete_k;
     }
     if (c.render_k == c.complete_k && exposure(c.render_k) + (interlaced ? field_half_us_ : 0) <= t) {
@@ -320,6 +324,7 @@ class Emulation {
           end_at = std::min(end_limit, t + static_cast<TimeUs>(std::llround(s_.runner.tail_s * 1e6)));
         }
         progress(static_cast<double>(t) * 1e-6, seconds_since(wall0), rec_->stats().distance_mm, false);
+        if (interrupted()) break;
       }
       while (next_tick <= t) next_tick += tick;
     }
@@ -419,7 +424,7 @@ class Emulation {
           end_at = std::min(end_limit, t + static_cast<TimeUs>(std::llround(s_.runner.tail_s * 1e6)));
         }
         progress(static_cast<double>(t) * 1e-6, seconds_since(wall0), st.path_length_mm, false);
-        if (t >= end_at) break;
+        if (t >= end_at || interrupted()) break;
       }
       control_thread.stop();
       vision_thread.stop();
@@ -437,9 +442,22 @@ class Emulation {
     host_.vision_misses = vision_over;
   }
 
+  // Written under a temporary name and renamed: a reader sees the old file or the whole new one.
   static void write_json(const std::string& path, const nlohmann::ordered_json& j) {
-    std::ofstream o(path);
-    o << j.dump(2) << "\n";
+    const std::string tmp = path + ".part";
+    {
+      std::ofstream o(tmp);
+      o << j.dump(2) << "\n";
+      o.flush();
+      if (!o) throw std::runtime_error("cannot write " + path);
+    }
+    std::filesystem::rename(tmp, path);
+  }
+
+  bool interrupted() {
+    if (opt_.interrupt == nullptr || interrupt_signal_ != 0) return interrupt_signal_ != 0;
+    interrupt_signal_ = opt_.interrupt->load(std::memory_order_relaxed);
+    return interrupt_signal_ != 0;
   }
 
   void write_host_timing() {
@@ -534,7 +552,14 @@ class Emulation {
     const partitions::ControlRecord& last = st.last_control;
     RunOutcome out;
     const double sim_s = static_cast<double>(sim_end_us_) * 1e-6;
-    if (last.phase == ControlPhase::finished) {
+    if (interrupt_signal_ != 0 && !terminal(control_->status())) {
+      out.outcome = "interrupted";
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "interrupted by %s at %.2f s (phase %s)",
+                    interrupt_signal_ == SIGTERM ? "SIGTERM" : interrupt_signal_ == SIGINT ? "SIGINT" : "a signal", sim_s,
+                    partitions::to_string(last.phase));
+      out.reason = buf;
+    } else if (last.phase == ControlPhase::finished) {
       out.outcome = "completed";
       out.reason = "program finished";
     } else if (last.phase == ControlPhase::error) {
@@ -628,6 +653,7 @@ class Emulation {
                 {"sensor_samples", ds.samples},
                 {"sensor_faults", ds.faults()}};
     j["log"] = {{"records_dropped", st.dropped}, {"control_records", st.control_records}, {"vision_records", st.vision_records}};
+    j["faults"] = world_->faults().summary();
     out.summary = j;
     return out;
   }
@@ -649,6 +675,7 @@ class Emulation {
   TimeUs sim_end_us_ = 0;
   double wall_s_ = 0.0;
   double last_progress_wall_ = 0.0;
+  int interrupt_signal_ = 0;
   HostTiming host_;
 };
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/frames.hpp"
+#include "faults/fault_spec.hpp"
 #include "kuka361/scaling.hpp"
 #include "plant/contact.hpp"
 #include "plant/joint_servo.hpp"
@@ -112,6 +113,11 @@ struct FirmwareSpec {
   double force_limit_n = 200.0;
   double moment_limit_nmm = 20000.0;
   int max_missing_samples = 5;
+  /// The SCHUNK driver's stuck-gauge check (DriverConfig::stuck_gauge_cycles): a gauge
+  /// unchanged for this many replies while others moved; 0 disables it. With the sensor's
+  /// noise (3.5 N peak to peak against 0.35 N resolution) a working gauge never holds still
+  /// for 0.2 s.
+  int stuck_gauge_cycles = 20;
   double max_feature_age_ms = 200.0;
   double startup_timeout_s = 2.0;
   // vision
@@ -132,7 +138,7 @@ struct FirmwareSpec {
   double vision_slow_scale = 0.25;
   double vision_stop_age_s = 2.0;     ///< hold / slow_down that lasts this long trips (0: never)
   double contact_lost_s = 0.0;        ///< > 0: every subtask must keep contact; lost this long trips
-  double max_ft_age_ms = 25.0;        ///< F/T sample age limit
+  double max_ft_age_ms = 60.0;        ///< F/T sample age limit (safety/limits.hpp)
   // [firmware.timing] (docs/timing.md): the degradation policy of both partitions.
   int degrade_after = 2;
   int stop_after = 5;
@@ -194,6 +200,8 @@ struct Scenario {
   FirmwareSpec firmware;
   TimingSpec timing;
   TaskSection task;
+  /// [faults]: the faults the emulator injects (host_emu/faults; `--fault` adds to it).
+  FaultsSpec faults;
   /// `--set task.<axis>.<field>=value` and `task.until...`: edits of the main subtask's spec,
   /// applied after the program is parsed (firmware_setup.hpp).
   std::vector<std::pair<std::string, std::string>> task_overrides;

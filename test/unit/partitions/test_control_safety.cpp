@@ -162,9 +162,10 @@ TEST(ControlSafety, SilentSensorTripsOnTheSampleAge) {
   }
   ASSERT_EQ(rig.control->reason(), StopReason::safety_trip);
   EXPECT_EQ(rig.control->trip().reason, TripReason::ft_sample_stale);
-  // One lost reply rides through; the limit (25 ms) is passed in the third silent cycle.
-  EXPECT_GE(steps, 2);
-  EXPECT_LE(steps, 4);
+  // Five lost replies ride through; the limit (60 ms) is passed in the sixth or seventh silent
+  // cycle.
+  EXPECT_GE(steps, 6);
+  EXPECT_LE(steps, 8);
   EXPECT_GT(rig.control->trip().value, rig.control->trip().limit);
   (void)t0;
 }

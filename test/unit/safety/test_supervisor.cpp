@@ -116,13 +116,13 @@ const Case kCases[] = {
      },
      -1, 64.0, kNaN},
     {"gauge_stuck", TripReason::ft_sensor_fault, [](SafetyInputs& in) { in.ft.status = SchunkStatus::gauge_stuck; }, -1, kNaN, kNaN},
-    {"ft_old", TripReason::ft_sample_stale, [](SafetyInputs& in) { in.ft.age_us = 29'000; }, -1, 29'000.0, 25'000.0},
+    {"ft_old", TripReason::ft_sample_stale, [](SafetyInputs& in) { in.ft.age_us = 61'000; }, -1, 61'000.0, 60'000.0},
     {"ft_none", TripReason::ft_sample_stale,
      [](SafetyInputs& in) {
        in.ft.sequence = 0;
        in.ft.age_us = 0;
      },
-     -1, kInf, 25'000.0},
+     -1, kInf, 60'000.0},
     {"overload_force", TripReason::sensor_overload, [](SafetyInputs& in) { in.ft.W_fs_raw(1) = -401; }, 1, -401.0, 400.0},
     {"overload_torque", TripReason::sensor_overload, [](SafetyInputs& in) { in.ft.W_fs_raw(5) = 40'500; }, 5, 40'500.0, 40'000.0},
     {"force", TripReason::contact_force, [](SafetyInputs& in) { in.W_tf << 0, 60, 60, 0, 0, 0; }, -1, std::hypot(60.0, 60.0), 80.0},
@@ -331,17 +331,22 @@ TEST_F(Supervisor, VisionNotRequiredIsNeverJudged) {
 
 // ---- F/T ride-through ----
 
-TEST_F(Supervisor, OneLostForceReplyRidesThroughTwoInARowTrip) {
-  SafetyInputs in = nominal(100);
-  in.ft.status = SchunkStatus::reply_timeout;  // this cycle's reply was lost
-  in.ft.age_us = 19'000;                       // the previous sample, one cycle older
-  EXPECT_FALSE(sup.check(in).tripped);
-  in = nominal(101);
+TEST_F(Supervisor, LostForceRepliesRideThroughUntilTheSampleIsSixCyclesOld) {
+  // Replies lost cycle after cycle: the sample held is one 10 ms cycle older each time. Up to
+  // five lost ones (≈ 59 ms) ride through the 60 ms limit; the sixth trips.
+  for (int lost = 1; lost <= 5; ++lost) {
+    SafetyInputs in = nominal(100 + static_cast<std::uint64_t>(lost));
+    in.ft.status = SchunkStatus::reply_timeout;
+    in.ft.age_us = 9'000 + 10'000 * lost;
+    EXPECT_FALSE(sup.check(in).tripped) << lost << " lost";
+  }
+  SafetyInputs in = nominal(106);
   in.ft.status = SchunkStatus::reply_timeout;
-  in.ft.age_us = 29'000;
+  in.ft.age_us = 69'000;
   const SafetyVerdict v = sup.check(in);
   ASSERT_TRUE(v.tripped);
   EXPECT_EQ(v.trip.reason, TripReason::ft_sample_stale);
+  EXPECT_EQ(v.trip.limit, 60'000.0);
 }
 
 // ---- order, limits, configuration ----
@@ -350,7 +355,7 @@ TEST_F(Supervisor, TheFirstReasonInCheckOrderIsReported) {
   SafetyInputs in = nominal(101);
   in.W_tf << 0, 500, 0, 0, 0, 0;  // contact_force
   in.q(1) = 2.0;                 // joint_position
-  in.ft.age_us = 40'000;         // ft_sample_stale (checked before both)
+  in.ft.age_us = 70'000;         // ft_sample_stale (checked before both)
   EXPECT_EQ(sup.check(in).trip.reason, TripReason::ft_sample_stale);
 }
 
