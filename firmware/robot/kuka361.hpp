@@ -17,6 +17,7 @@
 
 #include "core/frames.hpp"
 #include "core/types.hpp"
+#include "core/units.hpp"
 
 namespace visforce::robot {
 
@@ -32,19 +33,15 @@ struct DhStep {
   double joint_factor;  ///< +1, or -1 for frame 5b, which turns opposite to 5a
 };
 
-namespace detail {
-inline constexpr double kPi = 3.14159265358979323846;
-}  // namespace detail
-
 /// Table A.1: frames 1, 2, 3, 4, 5a, 5b, 6 (ee). Distances in mm, angles in rad.
 inline constexpr std::array<DhStep, 7> kKuka361Dh = {{
-    {-detail::kPi / 2, 0.0, 1020.0, 0.0, 0, +1.0},
-    {0.0, 480.0, 0.0, -detail::kPi / 2, 1, +1.0},
-    {detail::kPi / 2, 0.0, 0.0, detail::kPi / 2, 2, +1.0},
-    {detail::kPi / 6, 0.0, 645.0, detail::kPi / 2, 3, +1.0},
-    {-detail::kPi / 3, 0.0, 0.0, 0.0, 4, +1.0},  // 5a
-    {detail::kPi / 6, 0.0, 0.0, 0.0, 4, -1.0},   // 5b
-    {0.0, 0.0, 120.0, -detail::kPi / 2, 5, +1.0},
+    {-kPi / 2, 0.0, 1020.0, 0.0, 0, +1.0},
+    {0.0, 480.0, 0.0, -kPi / 2, 1, +1.0},
+    {kPi / 2, 0.0, 0.0, kPi / 2, 2, +1.0},
+    {kPi / 6, 0.0, 645.0, kPi / 2, 3, +1.0},
+    {-kPi / 3, 0.0, 0.0, 0.0, 4, +1.0},  // 5a
+    {kPi / 6, 0.0, 0.0, 0.0, 4, -1.0},   // 5b
+    {0.0, 0.0, 120.0, -kPi / 2, 5, +1.0},
 }};
 
 inline constexpr int kDhSteps = static_cast<int>(kKuka361Dh.size());

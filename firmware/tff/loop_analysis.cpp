@@ -4,13 +4,13 @@
 #include <limits>
 
 #include "core/butterworth.hpp"
+#include "core/units.hpp"
 
 namespace visforce::tff {
 
 namespace {
 
 using Complex = std::complex<double>;
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

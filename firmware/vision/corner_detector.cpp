@@ -2,13 +2,10 @@
 
 #include <cmath>
 
+#include "core/units.hpp"
 #include "vision/curvature.hpp"
 
 namespace visforce::vision {
-
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
 
 const char* to_string(CornerStatus s) {
   switch (s) {

@@ -3,11 +3,9 @@
 #include <array>
 #include <cmath>
 
-namespace visforce::vision {
+#include "core/units.hpp"
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
+namespace visforce::vision {
 
 double wrap_angle(double a) {
   a = std::fmod(a + kPi, 2.0 * kPi);

@@ -22,13 +22,13 @@
 #include <cstdint>
 
 #include "core/types.hpp"
+#include "core/units.hpp"
 #include "visforce/hal/analog_out.hpp"
 #include "visforce/hal/encoder_in.hpp"
 
 namespace visforce::hal::kuka361 {
 
 constexpr std::size_t kAxes = 6;
-constexpr double kTwoPi = 6.283185307179586476925286766559;
 constexpr double kTicksPerMotorRev = 4096.0;
 constexpr double kMaxVolts = 10.0;            ///< drive reference range ±10 V
 constexpr double kVelocityLimitRadS = 1.0;    ///< per joint, as configured in OROCOS

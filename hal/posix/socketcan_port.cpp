@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "hal/posix/posix_clock.hpp"
+#include "hal/posix/throw_errno.hpp"
 
 namespace visforce::hal::posix {
 
@@ -40,12 +41,6 @@ static_assert(CAN_ERR_CRTL_RX_PASSIVE == kCanErrCrtlRxPassive && CAN_ERR_CRTL_TX
 static_assert(CAN_ERR_CRTL_ACTIVE == kCanErrCrtlActive);
 static_assert(CAN_ERR_PROT_FORM == kCanErrProtForm && CAN_ERR_PROT_STUFF == kCanErrProtStuff);
 static_assert(CAN_ERR_PROT_LOC_CRC_SEQ == kCanErrProtLocCrcSeq);
-
-namespace {
-[[noreturn]] void throw_errno(const std::string& what) {
-  throw std::system_error(errno, std::generic_category(), what);
-}
-}  // namespace
 
 bool SocketCanPort::kernel_has_can(std::string* why) {
   const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW);

@@ -18,15 +18,12 @@
 #include <system_error>
 
 #include "hal/posix/posix_clock.hpp"
+#include "hal/posix/throw_errno.hpp"
 
 namespace visforce::hal::posix {
 namespace {
 
 std::atomic<unsigned> g_node_counter{0};
-
-[[noreturn]] void throw_errno(const std::string& what) {
-  throw std::system_error(errno, std::generic_category(), what);
-}
 
 std::string octal_mode(mode_t m) {
   char buf[8];

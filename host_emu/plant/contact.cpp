@@ -3,6 +3,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "core/units.hpp"
+
 namespace visforce::emu {
 
 // ---- LateralContact ------------------------------------------------------------------------
@@ -227,7 +229,6 @@ ContactOutput DoorContact::step(const Pose& T_abs_tool_nominal) {
   const bool reachable = door_->depth(c) > -rf - 1.0 && sd_centre < rf + 1.0;
   const bool check_each = sd_centre > -rf - 1.0;
   if (reachable) {
-    constexpr double kTwoPi = 2.0 * std::numbers::pi;
     for (int i = 0; i < kRings; ++i) {
       const double r0 = rf * i / kRings, r1 = rf * (i + 1) / kRings;
       const double rho = 0.5 * (r0 + r1);

@@ -6,12 +6,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/units.hpp"
+
 namespace visforce::emu {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kJoinTolerance = 1e-6;  // mm
 
 // 8-point Gauss-Legendre nodes and weights on [-1, 1].

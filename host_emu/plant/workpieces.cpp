@@ -4,11 +4,11 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "core/units.hpp"
+
 namespace visforce::emu {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
-
 Vec2 heading_vec(double h) { return Vec2(std::cos(h), std::sin(h)); }
 }  // namespace
 

@@ -11,14 +11,13 @@
 
 #include <toml++/toml.h>
 
+#include "core/units.hpp"
 #include "rt/stage_monitor.hpp"
 #include "runner/skill_settings.hpp"
 
 namespace visforce::emu {
 
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 std::vector<std::string> split_key(const std::string& key) {
   std::vector<std::string> parts;

@@ -5,13 +5,12 @@
 
 #include <Eigen/SVD>
 
+#include "core/units.hpp"
 #include "kuka361/scaling.hpp"
 
 namespace visforce::emu {
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
 Vec3 rotation_error(const Mat3& R_target, const Mat3& R) {
   const Eigen::AngleAxisd aa(R_target * R.transpose());
   return aa.axis() * aa.angle();

@@ -2,13 +2,10 @@
 
 #include <cmath>
 
+#include "core/units.hpp"
 #include "force/force_pipeline.hpp"
 
 namespace visforce::emu {
-
-namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-}
 
 std::optional<Workpiece> make_workpiece(const WorkpieceSpec& w) {
   std::optional<Workpiece> wp;

@@ -4,13 +4,12 @@
 #include <cmath>
 #include <span>
 
+#include "core/units.hpp"
 #include "vision/curvature.hpp"
 
 namespace visforce::contour_fit {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Least squares min |A c - b| by Householder QR (A is rows × cols, row-major); empty when rank
 // deficient. Small sizes only (polynomial windows, the conic).

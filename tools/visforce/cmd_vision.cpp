@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/units.hpp"
 #include "pgm.hpp"
 #include "number_list.hpp"
 #include "subcommand.hpp"
@@ -22,7 +23,6 @@ using namespace visforce;
 using visforce::cli::Failure;
 using visforce::cli::UsageError;
 
-constexpr double kPi = 3.14159265358979323846;
 
 
 struct Common {

@@ -7,12 +7,11 @@
 #include <random>
 
 #include "core/frames.hpp"
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 
 namespace visforce {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 class Random {
  public:

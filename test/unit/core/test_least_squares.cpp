@@ -9,12 +9,11 @@
 #include <random>
 
 #include "core/least_squares.hpp"
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 
 namespace visforce {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(LineFit, ExactLineIsRecoveredByBothMethods) {
   PointSet<16> pts;

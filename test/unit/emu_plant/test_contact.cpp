@@ -4,13 +4,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "plant/contact.hpp"
 
 namespace visforce::emu {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 // A big square block [-500, 500]²; its bottom edge y = −500 runs along +x (object above).
 Workpiece block() { return rectangle_marker(1000.0, 1000.0); }

@@ -5,14 +5,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "plant/contour.hpp"
 #include "plant/workpieces.hpp"
 
 namespace visforce::emu {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 // Brute force: the nearest of N points along the whole outline, refined by golden section on s.
 double brute_distance(const Contour& c, const Vec2& q) {

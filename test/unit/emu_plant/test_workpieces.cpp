@@ -4,12 +4,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/units.hpp"
 #include "plant/workpieces.hpp"
 
 namespace visforce::emu {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 TEST(Workpieces, ConstantCurvaturePlateHasTheDocumentedProfile) {
   const Workpiece w = constant_curvature_plate_e2();

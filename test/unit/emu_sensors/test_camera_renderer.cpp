@@ -5,13 +5,12 @@
 #include <numbers>
 #include <vector>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "sensors/camera_renderer.hpp"
 
 namespace visforce::emu {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 TEST(CameraModels, AheadMountingMatchesTsaisProjection) {
   const HandEye he = ahead_mounting_e3();

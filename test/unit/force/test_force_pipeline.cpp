@@ -8,13 +8,12 @@
 
 #include "core/butterworth.hpp"
 #include "core/frames.hpp"
+#include "core/units.hpp"
 #include "force/force_pipeline.hpp"
 #include "no_allocation.hpp"
 
 namespace visforce::force {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // A sensor somewhere in the workspace with an arbitrary orientation.
 Pose random_sensor_pose(std::mt19937& gen) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/units.hpp"
 #include "kuka361/drives.hpp"
 #include "no_allocation.hpp"
 
@@ -14,8 +15,6 @@ namespace {
 using namespace visforce;
 using namespace visforce::hal;
 using namespace visforce::hal::kuka361;
-
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(Kuka361Scaling, FactsTable) {
   // Facts: volts per rad/s, offsets, ratios, encoder offsets, sign vector [-1, 1, 1, -1, 1, -1].

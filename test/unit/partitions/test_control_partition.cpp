@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/units.hpp"
 #include "force/force_pipeline.hpp"
 #include "no_allocation.hpp"
 #include "partition_rig.hpp"
@@ -16,8 +17,6 @@ namespace {
 using partitions::ControlPhase;
 using partitions::SkillId;
 using partitions::StopReason;
-
-constexpr double kPi = 3.14159265358979323846;
 
 // The end-effector twist of a joint velocity by finite differences of the forward kinematics
 // (independent of the firmware's analytic Jacobian): [v_ee; ω] on ee axes.

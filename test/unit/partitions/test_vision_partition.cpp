@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "partition_rig.hpp"
 #include "partitions/contour_features.hpp"
@@ -20,8 +21,6 @@ namespace {
 using partitions::PoseSample;
 using partitions::VisionMode;
 using partitions::VisionStatus;
-
-constexpr double kPi = 3.14159265358979323846;
 
 PoseSample sample_at(TimeUs t, const JointVec& q) {
   PoseSample s;

@@ -3,13 +3,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "path/matching.hpp"
 
 namespace visforce::path {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 // A circle of radius R about the origin, travelled counter-clockwise (dir = +1) or clockwise
 // (dir = -1), logged every `step` mm of arc; θ is the normal's angle (any frame fixed to the

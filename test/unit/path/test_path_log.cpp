@@ -3,13 +3,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "path/path_log.hpp"
 
 namespace visforce::path {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 TEST(PathLog, ArcLengthOfAStraightLineIsTheDistance) {
   PathLog log;

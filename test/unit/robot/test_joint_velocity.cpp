@@ -7,14 +7,13 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "robot/joint_velocity.hpp"
 #include "robot/kuka361.hpp"
 
 namespace visforce::robot {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Mat6 weighted(const Mat6& J, double L) {
   Mat6 WJ = J;

@@ -8,13 +8,12 @@
 
 #include <Eigen/SVD>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "robot/kuka361.hpp"
 
 namespace visforce::robot {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // (A.16), written out entry by entry.
 Mat4 dh_matrix(double theta, double d, double a, double alpha) {

@@ -8,15 +8,13 @@
 #include <cstdlib>
 #include <numbers>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "scene_render.hpp"
 #include "skills/alignment.hpp"
 
 namespace visforce::skills {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
 
 Mat3 axis_angle(const Vec3& w) {
   const double a = w.norm();

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "skills/contour_following.hpp"
 #include "tff/hybrid_controller.hpp"
@@ -20,8 +21,6 @@
 
 namespace visforce::skills {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 const char* kProgram = R"(TASK EXAMPLE: Planar contour following {
 with task frame: variable - visual servoing

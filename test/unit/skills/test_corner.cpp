@@ -5,14 +5,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "scene_render.hpp"
 #include "skills/corner.hpp"
 
 namespace visforce::skills {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 // The tool centre runs along y = -12.5 towards a 90° left corner at the origin: the offset
 // corner of (7.1) is (0, -12.5) and the tool must round the vertex on a 12.5 mm arc.

@@ -3,13 +3,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "skills/double_contact.hpp"
 
 namespace visforce::skills {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 // The book's mounting: camera y axis from A to B (ahead), camera z up, end effector z down.
 // A rotation about abs z (up) is minus the rotation about the end effector's z.

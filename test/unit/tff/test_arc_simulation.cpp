@@ -7,12 +7,11 @@
 #include <cmath>
 #include <deque>
 
+#include "core/units.hpp"
 #include "tff/hybrid_controller.hpp"
 
 namespace visforce::tff {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct Pose {
   double x = 0, y = 0, th = 0;  // abs pose of the task frame (mm, rad)

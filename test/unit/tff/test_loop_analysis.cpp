@@ -7,6 +7,7 @@
 #include <complex>
 #include <vector>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "core/butterworth.hpp"
 #include "tff/loop_analysis.hpp"
@@ -14,7 +15,6 @@
 namespace visforce::tff {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 using C = std::complex<double>;
 
 Polynomial from_roots(std::initializer_list<C> roots) {

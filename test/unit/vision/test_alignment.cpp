@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <random>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "synthetic_image.hpp"
 #include "vision/alignment_features.hpp"
@@ -14,8 +15,6 @@
 namespace visforce::vision {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 // Quadrilateral from image-plane corners (x_p, y_p) of a 256×256 image, counter-clockwise.
 test::TestImage quad(const std::array<std::pair<double, double>, 4>& xy) {

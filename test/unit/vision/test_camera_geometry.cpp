@@ -5,14 +5,13 @@
 #include <Eigen/SVD>
 #include <cmath>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "vision/camera_model.hpp"
 #include "vision/contour_geometry.hpp"
 
 namespace visforce::vision {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Mat3 e3_rotation() {
   Mat3 R;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <random>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "synthetic_image.hpp"
 #include "vision/contour_scanner.hpp"
@@ -16,8 +17,6 @@ namespace visforce::vision {
 namespace {
 
 using test::render;
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 test::TestImage straight(int n, double x0, double theta, const test::RenderOptions& o = {}) {
   const double c = 0.5 * (n - 1);

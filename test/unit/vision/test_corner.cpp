@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "synthetic_image.hpp"
 #include "vision/corner_detector.hpp"
@@ -13,8 +14,6 @@
 namespace visforce::vision {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 constexpr double kPxPerMm = 5.6;
 
 TEST(LineIntersection, MatchesTheAnalyticIntersection) {

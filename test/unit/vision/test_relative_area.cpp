@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/units.hpp"
 #include "no_allocation.hpp"
 #include "synthetic_image.hpp"
 #include "vision/relative_area.hpp"
@@ -12,8 +13,6 @@ namespace visforce::vision {
 namespace {
 
 using test::render;
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 // Straight contour through the image-plane point (x0, 0) of a w×h image, angle θ from the y
 // axis (counter-clockwise), object on the left when travelling "up" along it.
