@@ -347,6 +347,11 @@ class Emulation {
     host_.control_lateness.reserve(static_cast<std::size_t>(s_.runner.duration_s * 1e6 / control_period) + 16);
     host_.vision_lateness.reserve(static_cast<std::size_t>(s_.runner.duration_s * 1e6 / vision_period) + 16);
 
+    // The encoders and the sensor hold the initial state before any thread runs, as real ones
+    // do at power-up: otherwise a control step scheduled before the world's first step reads
+    // no encoders and trips the drives (encoder_error).
+    dev_->sync(dev_->clock().now_us(), false);
+
     // The world at 1 kHz: physics, devices, CAN, camera.
     CameraState cam;
     TimeUs next_record = 0;
