@@ -16,7 +16,17 @@ inline void note_allocation() {
 
 }  // namespace
 
+// Under a sanitizer the runtime owns the allocator (operator new included) and offers hooks;
+// GCC says so with __SANITIZE_*__, clang with __has_feature.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define VISFORCE_SANITIZER_ALLOCATOR 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define VISFORCE_SANITIZER_ALLOCATOR 1
+#endif
+#endif
+
+#if defined(VISFORCE_SANITIZER_ALLOCATOR)
 
 extern "C" int __sanitizer_install_malloc_and_free_hooks(
     void (*malloc_hook)(const volatile void*, std::size_t), void (*free_hook)(const volatile void*));
