@@ -26,15 +26,21 @@ vision::test::TestImage render_scene(const Pose& T_abs_cam, const vision::Camera
 }
 
 WorldSdf world_polygon(std::vector<std::pair<double, double>> v) {
-  return [v](double x, double y) {
+  // Per edge: a point and the outward unit normal of a counter-clockwise edge, (ey, −ex)/L,
+  // computed once (the renderer evaluates the function some 10⁵ times per image).
+  struct Edge {
+    double x0, y0, nx, ny;
+  };
+  std::vector<Edge> edges;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const auto [x0, y0] = v[i];
+    const auto [x1, y1] = v[(i + 1) % v.size()];
+    const double ex = x1 - x0, ey = y1 - y0, L = std::hypot(ex, ey);
+    edges.push_back({x0, y0, ey / L, -ex / L});
+  }
+  return [edges](double x, double y) {
     double d = -std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      const auto [x0, y0] = v[i];
-      const auto [x1, y1] = v[(i + 1) % v.size()];
-      const double ex = x1 - x0, ey = y1 - y0, L = std::hypot(ex, ey);
-      // Outward normal of a counter-clockwise edge: (ey, −ex)/L.
-      d = std::max(d, ((x - x0) * ey - (y - y0) * ex) / L);
-    }
+    for (const Edge& e : edges) d = std::max(d, (x - e.x0) * e.nx + (y - e.y0) * e.ny);
     return d;
   };
 }

@@ -45,7 +45,8 @@ AlignRun align(AlignmentObject object, double dx, double dy, double yaw, double 
   } else {
     const double a = 30.0, b = object == AlignmentObject::circle ? 30.0 : 20.0;
     al.config.x_w = 2.0 * a;
-    sdf = [a, b](double x, double y) { return (std::hypot(x / a, y / b) - 1.0) * b; };
+    // sqrt rather than std::hypot: the same value here, and several times cheaper.
+    sdf = [a, b](double x, double y) { return (std::sqrt((x * x) / (a * a) + (y * y) / (b * b)) - 1.0) * b; };
   }
   // Camera looking down (camera z up) from 330 mm at a point (dx, dy) off the centre, turned by
   // `yaw` about its axis, then tilted about its x and y axes through the looked-at point.
