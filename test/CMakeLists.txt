@@ -3,8 +3,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-set(VISFORCE_SANITIZER "" CACHE STRING "Sanitizer of this build (address, thread or empty)")
-
 # Test executables that run threads (mailboxes, the POSIX HAL's periodic activation and buses,
 # the emulator's real-time scheduler): labelled `threads`, built by `visforce_thread_tests`.
 # ThreadSanitizer (preset host-tsan) builds and runs just these; the single-threaded rest gains

@@ -7,8 +7,9 @@
 #
 # Each run starts from the seeds in test/fuzz/corpus/<name>/ and keeps what it finds in
 # build/fuzz/corpus/<name>/ (the working corpus, reused by the next run). Crashes, leaks and
-# timeouts are written to build/fuzz/artifacts/<name>/; the script then fails. Extra
-# libFuzzer flags can be given in FUZZ_FLAGS (e.g. FUZZ_FLAGS="-jobs=2 -workers=2").
+# timeouts are written to build/fuzz/artifacts/<name>/, each run's output to
+# build/fuzz/logs/<name>.log; the script then fails. FUZZ_PARALLEL targets run at a time (default
+# one per core). Extra libFuzzer flags can be given in FUZZ_FLAGS (e.g. FUZZ_FLAGS="-jobs=2").
 # Without clang++ and its libFuzzer runtime (tools/setup.sh installs clang, libclang-rt-14-dev)
 # the script fails with a message; with FUZZ_OPTIONAL=1 (tools/test.sh) it skips with it.
 set -euo pipefail
@@ -48,23 +49,49 @@ if ! command -v clang++ >/dev/null 2>&1 ||
 fi
 
 cmake --preset fuzz >/dev/null
-status=0
-for t in "${targets[@]}"; do
-  echo "=== fuzz: building fuzz_${t}"
-  cmake --build --preset fuzz --target "fuzz_${t}" -- -j2
-  work="build/fuzz/corpus/${t}"
-  artifacts="build/fuzz/artifacts/${t}"
-  mkdir -p "$work" "$artifacts"
-  flags=(-max_total_time="$seconds" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048
-         -artifact_prefix="${artifacts}/")
+build_targets=()
+for t in "${targets[@]}"; do build_targets+=("fuzz_${t}"); done
+echo "=== fuzz: building ${build_targets[*]}"
+cmake --build --preset fuzz --target "${build_targets[@]}"
+
+# One run of target $1; its output goes to build/fuzz/logs/$1.log.
+run_one() {
+  local t="$1"
+  local work="build/fuzz/corpus/${t}"
+  local artifacts="build/fuzz/artifacts/${t}"
+  mkdir -p "$work" "$artifacts" build/fuzz/logs
+  local flags=(-max_total_time="$seconds" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048
+               -artifact_prefix="${artifacts}/")
   [ -f "test/fuzz/${t}.dict" ] && flags+=(-dict="test/fuzz/${t}.dict")
-  seeds=()
+  local seeds=()
   [ -d "test/fuzz/corpus/${t}" ] && seeds+=("test/fuzz/corpus/${t}")
-  echo "=== fuzz: running fuzz_${t} for ${seconds} s"
   # shellcheck disable=SC2086
-  if ! "build/fuzz/bin/fuzz_${t}" "${flags[@]}" ${FUZZ_FLAGS:-} "$work" "${seeds[@]}"; then
-    echo "=== fuzz: fuzz_${t} FAILED; reproducer(s) in ${artifacts}/" >&2
-    status=1
-  fi
+  "build/fuzz/bin/fuzz_${t}" "${flags[@]}" ${FUZZ_FLAGS:-} "$work" "${seeds[@]}" \
+    > "build/fuzz/logs/${t}.log" 2>&1
+}
+
+# FUZZ_PARALLEL runs at a time (default: one per core); each is a single libFuzzer process.
+parallel="${FUZZ_PARALLEL:-$(nproc)}"
+status=0
+i=0
+while [ "$i" -lt "${#targets[@]}" ]; do
+  batch=("${targets[@]:$i:$parallel}")
+  i=$((i + parallel))
+  pids=()
+  for t in "${batch[@]}"; do
+    echo "=== fuzz: running fuzz_${t} for ${seconds} s (log: build/fuzz/logs/${t}.log)"
+    run_one "$t" &
+    pids+=($!)
+  done
+  for k in "${!batch[@]}"; do
+    t="${batch[$k]}"
+    if wait "${pids[$k]}"; then
+      echo "=== fuzz: fuzz_${t}: no crash; $(grep -E '^(stat::number_of_executed_units|#[0-9]+ *DONE)' "build/fuzz/logs/${t}.log" | tr '\n' ' ')"
+    else
+      tail -n 60 "build/fuzz/logs/${t}.log" >&2
+      echo "=== fuzz: fuzz_${t} FAILED; reproducer(s) in build/fuzz/artifacts/${t}/, log in build/fuzz/logs/${t}.log" >&2
+      status=1
+    fi
+  done
 done
 exit $status

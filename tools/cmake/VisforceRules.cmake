@@ -18,6 +18,7 @@
 include_guard(GLOBAL)
 
 option(VISFORCE_WERROR "Treat warnings as errors in host code too" ON)
+set(VISFORCE_SANITIZER "" CACHE STRING "Sanitizer of this build (address, thread or empty)")
 
 set(VISFORCE_FIRMWARE_CXX_FLAGS
   -fno-exceptions
@@ -130,8 +131,15 @@ endfunction()
 # Every header matched must compile on its own under the firmware rules. This also holds
 # header-only templates to -fno-exceptions / -fno-rtti, which tests (built with the host flags)
 # would not. Headers are included by their path relative to ROOT.
+#
+# The checks are about the source, not the instrumentation: sanitizer builds skip them (the host
+# and cortex-m7 presets run them). They never take part in a unity build, which would compile
+# the headers together and hide a missing include.
 function(visforce_header_check target)
   cmake_parse_arguments(H "" "ROOT" "GLOBS" ${ARGN})
+  if(VISFORCE_SANITIZER)
+    return()
+  endif()
   file(GLOB_RECURSE headers CONFIGURE_DEPENDS ${H_GLOBS})
   set(sources)
   foreach(h IN LISTS headers)
@@ -151,6 +159,7 @@ function(visforce_header_check target)
   endforeach()
   if(sources)
     add_library(${target} OBJECT ${sources})
+    set_target_properties(${target} PROPERTIES UNITY_BUILD OFF)
     target_include_directories(${target} PRIVATE
       ${H_ROOT} ${PROJECT_SOURCE_DIR}/firmware ${PROJECT_SOURCE_DIR}/hal/include ${PROJECT_SOURCE_DIR}/hal)
     target_link_libraries(${target} PRIVATE visforce_firmware_abi visforce_firmware_flags)
