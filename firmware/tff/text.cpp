@@ -25,8 +25,6 @@ double scale_pow10(double x, int e) {
   return e >= 0 ? x * kPow10[e] : x / kPow10[-e];
 }
 
-bool is_digit(char c) { return c >= '0' && c <= '9'; }
-
 }  // namespace
 
 const char* to_string(DecimalError e) {

@@ -55,6 +55,9 @@ class FixedText : public TextSink {
   char storage_[N] = {};
 };
 
+/// An ASCII decimal digit (bytes of UTF-8 sequences never are).
+inline constexpr bool is_digit(unsigned char c) { return c >= '0' && c <= '9'; }
+
 inline constexpr int kMaxSignificantDigits = 15;
 inline constexpr int kMinDecimalExponent = -8;  ///< smallest non-zero magnitude 1e-8
 inline constexpr int kMaxDecimalExponent = 14;  ///< magnitudes below 1e15

@@ -31,7 +31,7 @@ std::string pole(std::complex<double> z) {
   return b;
 }
 
-void print(const char* loop, const LoopAnalysis& r) {
+void print_loop(const char* loop, const LoopAnalysis& r) {
   std::cout << "loop: " << loop << "\n"
             << "gain: " << num(r.gain) << "\n"
             << "sample_period_s: " << num(r.sample_period_s) << "\n"
@@ -72,7 +72,7 @@ void setup_loop(CLI::App& app) {
           "--delay must be between 0 and " + std::to_string(visforce::tff::kMaxLoopDelay));
     const auto r = visforce::tff::analyse_vision_loop({v.gain, v.rate, v.delay});
     if (!r.ok()) throw visforce::cli::Failure(std::string("analysis failed: ") + to_string(r.error()));
-    print("vision", r.value());
+    print_loop("vision", r.value());
   });
 
   struct ForceArgs {
@@ -95,7 +95,7 @@ void setup_loop(CLI::App& app) {
           "--delay must be between 0 and " + std::to_string(visforce::tff::kMaxLoopDelay));
     const auto r = visforce::tff::analyse_force_loop({f.gain, f.rate, f.fc, f.delay});
     if (!r.ok()) throw visforce::cli::Failure(std::string("analysis failed: ") + to_string(r.error()));
-    print("force", r.value());
+    print_loop("force", r.value());
   });
 }
 
