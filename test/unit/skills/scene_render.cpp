@@ -9,18 +9,25 @@ namespace visforce::skills::test {
 vision::test::TestImage render_scene(const Pose& T_abs_cam, const vision::CameraIntrinsics& cam, int width,
                                      int height, const WorldSdf& sdf, double plane_z,
                                      const vision::test::RenderOptions& options) {
+  // Scalars rather than Eigen expressions: this runs some 10⁵ times per image, and the
+  // sanitizer builds (-O1) keep Eigen's temporaries.
   const Mat3 R = T_abs_cam.linear();
-  const Vec3 o = T_abs_cam.translation();
-  auto pixel_sdf = [=](double u, double v) {
-    const double x_p = u - cam.c_x, y_p = cam.c_y - v;
+  const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
+  const double r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
+  const double ox = T_abs_cam.translation().x(), oy = T_abs_cam.translation().y();
+  const double oz = T_abs_cam.translation().z();
+  const double mu = cam.mu_p, f = cam.f, cx = cam.c_x, cy = cam.c_y;
+  auto pixel_sdf = [=, &sdf](double u, double v) {
     // Ray direction in the camera: through (x_p μ, y_p μ) on the image plane at z = −f. (3.22)
-    const Vec3 d = R * Vec3(x_p * cam.mu_p, y_p * cam.mu_p, -cam.f);
-    if (std::abs(d.z()) < 1e-12) return std::numeric_limits<double>::infinity();
-    const double t = (plane_z - o.z()) / d.z();
+    const double a = (u - cx) * mu, b = (cy - v) * mu;
+    const double dz = r20 * a + r21 * b - r22 * f;
+    if (std::abs(dz) < 1e-12) return std::numeric_limits<double>::infinity();
+    const double t = (plane_z - oz) / dz;
     if (t <= 0.0) return std::numeric_limits<double>::infinity();
-    const Vec3 P = o + t * d;
-    const double px_per_mm = 1.0 / (cam.mu_p * t);  // depth along the axis is t·f
-    return sdf(P.x(), P.y()) * px_per_mm;
+    const double px = ox + t * (r00 * a + r01 * b - r02 * f);
+    const double py = oy + t * (r10 * a + r11 * b - r12 * f);
+    const double px_per_mm = 1.0 / (mu * t);  // depth along the axis is t·f
+    return sdf(px, py) * px_per_mm;
   };
   return vision::test::render(width, height, pixel_sdf, options);
 }
