@@ -132,12 +132,13 @@ endfunction()
 # header-only templates to -fno-exceptions / -fno-rtti, which tests (built with the host flags)
 # would not. Headers are included by their path relative to ROOT.
 #
-# The checks are about the source, not the instrumentation: sanitizer builds skip them (the host
-# and cortex-m7 presets run them). They never take part in a unity build, which would compile
-# the headers together and hide a missing include.
+# The checks run in the cross build only (preset cortex-m7), with the compiler and flags the
+# firmware is built with for the board; the host builds skip them (they would compile the same
+# ~70 headers again, about 100 s of CPU). They never take part in a unity build, which would
+# compile the headers together and hide a missing include.
 function(visforce_header_check target)
   cmake_parse_arguments(H "" "ROOT" "GLOBS" ${ARGN})
-  if(VISFORCE_SANITIZER)
+  if(NOT CMAKE_CROSSCOMPILING)
     return()
   endif()
   file(GLOB_RECURSE headers CONFIGURE_DEPENDS ${H_GLOBS})
