@@ -37,8 +37,9 @@ void expect_complete_outputs(const std::string& dir, const nlohmann::json& j) {
 
 int interrupt_realtime_run(int sig, const std::string& dir, double after_s) {
   // The test needs the run still going when the signal comes. On a heavily loaded host a real-time
-  // run can end on its own before that (a start-up timeout of the threads); such an attempt says
-  // nothing about signals and is repeated, at most twice.
+  // run can rightly end on its own before that: starved threads let the watchdog expire or trip
+  // the timing monitor (seen with two real-time runs at once under ASan: "safety: watchdog" at
+  // 1.12 s). Such an attempt says nothing about signals and is repeated, at most twice.
   int rc = -1;
   for (int attempt = 0; attempt < 3; ++attempt) {
     std::filesystem::remove_all(dir);
