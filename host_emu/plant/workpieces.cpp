@@ -1,7 +1,6 @@
 #include "plant/workpieces.hpp"
 
 #include <algorithm>
-#include <numbers>
 #include <stdexcept>
 
 #include "core/units.hpp"

@@ -9,7 +9,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <numbers>
 #include <cstdio>
 #include <cstdlib>
 
