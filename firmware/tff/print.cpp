@@ -67,6 +67,7 @@ void print_direction(Axis a, const DirectionSpec& d, TextSink& out, const PrintO
     case ControlType::velocity:
       out.put("velocity ");
       put_quantity(out, d.velocity, polar ? "rad/s" : "mm/s");
+      if (d.adaptive) out.put(" adaptive");
       break;
     case ControlType::force:
       out.put("force ");

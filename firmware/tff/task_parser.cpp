@@ -991,6 +991,19 @@ void Parser::parse_direction(SubtaskSpec& s) {
         return;
       }
       d.feedforward = true;
+    } else if (is_word(m, "adaptive")) {
+      next();
+      if (term != Term::velocity || is_polar(a)) {
+        TextSink& e = fail_at(m, ParseErrorCode::invalid_combination);
+        e.put("'adaptive' belongs to an axial velocity term (the cruise speed along a contour)");
+        return;
+      }
+      if (d.adaptive) {
+        TextSink& e = fail_at(m, ParseErrorCode::duplicate);
+        e.put("'adaptive' given twice");
+        return;
+      }
+      d.adaptive = true;
     } else if (is_word(m, "and")) {
       next();
       if (second) {

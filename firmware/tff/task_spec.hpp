@@ -114,6 +114,9 @@ struct DirectionSpec {
   bool shared_vision = false;
   bool feedforward = false;
   double velocity = 0.0;  ///< velocity directions: set-point (mm/s or rad/s)
+  /// `adaptive` (beyond the book): the set-point is a cruise speed the skill lowers ahead of
+  /// what the robot cannot follow at it (docs/skills.md, skills/cruise_speed.hpp).
+  bool adaptive = false;
   ForceTerm force;
   VisionTerm vision;
   TrackingTerm tracking;

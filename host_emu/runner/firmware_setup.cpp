@@ -88,6 +88,9 @@ void apply_task_override(tff::SubtaskSpec& spec, const std::string& key, const s
     if (field == "velocity") {
       if (d.type != tff::ControlType::velocity) bad("not a velocity direction");
       d.velocity = parse_number(key, value);
+    } else if (field == "adaptive") {
+      if (d.type != tff::ControlType::velocity || axis >= 3) bad("not an axial velocity direction");
+      d.adaptive = parse_number(key, value) != 0.0;
     } else if (field == "force") {
       if (!force) bad("not a force direction");
       d.force.setpoint = parse_number(key, value);
@@ -218,6 +221,7 @@ FirmwareSetup make_firmware_setup(const Scenario& s, const ImageWindow& window, 
   c.safety.task.vision.stop_age_us = static_cast<TimeUs>(std::llround(fw.vision_stop_age_s * 1e6));
   c.safety.task.contact.required = fw.contact_lost_s > 0.0;
   if (fw.contact_lost_s > 0.0) c.safety.task.contact.lost_after_us = static_cast<TimeUs>(std::llround(fw.contact_lost_s * 1e6));
+  c.safety.task.max_linear_speed_mm_s = fw.task_speed_mm_s;
   c.safety.supervisor.max_ft_age_us = static_cast<TimeUs>(std::llround(fw.max_ft_age_ms * 1e3));
   rt::DegradationConfig deg;
   deg.degrade_after = static_cast<std::uint16_t>(fw.degrade_after);

@@ -349,6 +349,23 @@ TEST(TaskLanguage, SharedForceVisionDirection) {
             "z force -30 N gain 4/s compliance 0.075 mm/N and feature distance 0 mm gain 5/s");
 }
 
+TEST(TaskLanguage, AdaptiveMarksAnAxialVelocityAsACruiseSpeed) {
+  auto parsed = parse_text(R"(TASK fast contour {
+  with task frame: variable - visual servoing
+  x: velocity 100 mm/sec adaptive
+  y: force 30 N
+  θz: track on velocities with feedforward
+  until relative distance > 550 mm
+})");
+  ASSERT_TRUE(parsed.ok) << parsed.error.message;
+  const SubtaskSpec& s = parsed.program->subtasks[0];
+  DirectionSpec x = velocity_direction(100);
+  x.adaptive = true;
+  EXPECT_EQ(s.direction(Axis::x), x);
+  EXPECT_FALSE(s.direction(Axis::z).adaptive);
+  EXPECT_EQ(printed(Axis::x, s.direction(Axis::x)), "x velocity 100 mm/s adaptive");
+}
+
 TEST(TaskLanguage, TrackingOnMomentAndOnForcesResolveTheirAxes) {
   auto parsed = parse_text(R"(TASK edge {
   task frame: fixed
