@@ -417,6 +417,7 @@ void ControlPartition::run_program(TimeUs now) {
   ctx_.relative_distance_mm = cc.relative_distance_mm;
   ctx_.q = q_;
   ctx_.T_abs_ee = kin_.T_abs_ee;
+  ctx_.J_ee = &kin_.J_ee;
   ctx_.T_ee_tf = T_ee_tf_;
   ctx_.T_abs_tf = kin_.T_abs_ee * T_ee_tf_;
   ctx_.W_tf = W_tf_;

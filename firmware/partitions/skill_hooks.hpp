@@ -53,6 +53,7 @@ struct ControlContext {
   double relative_distance_mm = 0.0;
   JointVec q = JointVec::Zero();
   Pose T_abs_ee = Pose::Identity();             ///< FK(q)
+  const Mat6* J_ee = nullptr;                   ///< the Jacobian at q, [v_ee; ω] = J_ee·q̇ (robot/kuka361.hpp)
   Pose T_ee_tf = Pose::Identity();              ///< the relation at the start of this cycle
   Pose T_abs_tf = Pose::Identity();             ///< T_abs_ee · T_ee_tf, (6.15)
   Wrench W_tf = Wrench::Zero();                 ///< filtered contact wrench in tf

@@ -1,3 +1,3 @@
 visforce_firmware_module(visforce_path
-  SOURCES path_log.cpp matching.cpp feedforward.cpp
+  SOURCES path_log.cpp matching.cpp feedforward.cpp speed_preview.cpp
   DEPENDS visforce_vision)

@@ -64,6 +64,7 @@ JointLimits kuka361_default_limits() {
   l.q_max << 2.6, 1.2, 2.0, 2.6, 2.6, 6.1;
   l.q_min = -l.q_max;
   l.qdot_max = JointVec::Constant(1.0);
+  l.qddot_max << 3.0, 3.0, 3.0, 6.0, 6.0, 6.0;
   return l;
 }
 

@@ -70,11 +70,13 @@ struct JointLimits {
   JointVec q_min;
   JointVec q_max;
   JointVec qdot_max;
+  JointVec qddot_max;  ///< rad/s²: what the drives can accelerate (planning only; not checked)
 };
 
 /// Conservative limits chosen for this port (no joint ranges of the KU Leuven robot were
 /// published; docs/kinematics.md gives the reasoning). Velocity: 1 rad/s per joint, as in the
-/// OROCOS configuration of the KU Leuven robot.
+/// OROCOS configuration of the KU Leuven robot. Acceleration: 3 rad/s² (axes 1-3), 6 rad/s²
+/// (wrist), the drive model of docs/emulator.md (the book gives none).
 JointLimits kuka361_default_limits();
 
 /// Index of the first joint outside [q_min, q_max] (or not finite), or -1 when all are inside.

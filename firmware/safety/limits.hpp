@@ -18,6 +18,7 @@ namespace visforce::safety {
 /// task limit can be set above them.
 inline constexpr double kForceCeilingN = 400.0;
 inline constexpr double kTorqueCeilingNmm = 40'000.0;
+inline constexpr double kLinearSpeedCeilingMmS = 250.0;  ///< task speed limits are clamped to it
 
 /// What a skill does while its vision result is too old to use.
 enum class VisionStaleAction : std::uint8_t {
@@ -75,7 +76,7 @@ struct SupervisorConfig {
   TimeUs max_ft_age_us = 60'000;
   double force_ceiling_n = kForceCeilingN;       ///< may be lowered, never raised
   double torque_ceiling_nmm = kTorqueCeilingNmm; ///< may be lowered, never raised
-  double linear_speed_ceiling_mm_s = 250.0;      ///< task speed limits are clamped to these
+  double linear_speed_ceiling_mm_s = kLinearSpeedCeilingMmS;  ///< task speed limits are clamped to these
   double angular_speed_ceiling_rad_s = 6.0;
 };
 

@@ -6,6 +6,7 @@ visforce_firmware_module(visforce_skills
     alignment.cpp
     guarded_approach.cpp
     edge_features.cpp
+    cruise_speed.cpp
     probe_distance.cpp
     hooks.cpp
-  DEPENDS visforce_tff visforce_path)
+  DEPENDS visforce_tff visforce_path visforce_robot)

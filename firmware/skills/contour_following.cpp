@@ -76,6 +76,20 @@ double ContourVision::largest_curvature(int from) const {
   return largest;
 }
 
+int ContourVision::fit_entries(double match_index) const {
+  if (!(config.curvature_window_mm > 0.0) || config.m <= 5) return config.m;
+  // The log's spacing around the match, over up to four entries on each side.
+  const int i = static_cast<int>(match_index);
+  const int a = i - 4 < 0 ? 0 : i - 4;
+  const int b = i + 4 >= log_.size() ? log_.size() - 1 : i + 4;
+  if (b <= a) return config.m;
+  const double spacing = (log_.at(b).s - log_.at(a).s) / (b - a);
+  if (!(spacing > 0.0)) return config.m;
+  int m = 1 + 2 * static_cast<int>(std::lround(0.5 * config.curvature_window_mm / spacing));
+  if (m < 5) m = 5;
+  return m < config.m ? m : config.m;
+}
+
 // (6.15)-(6.21)
 void ContourVision::match_and_feedforward(const ContourImageInput& in, ContourVisionResult& out) const {
   const Pose T_abs_tf = in.T_abs_ee * in.T_ee_tf;
@@ -91,7 +105,7 @@ void ContourVision::match_and_feedforward(const ContourImageInput& in, ContourVi
     return;
   }
   out.match = match.value();
-  const auto c = path::curvature_at(log_, out.match.index, config.m, config.curvature);  // (6.19)
+  const auto c = path::curvature_at(log_, out.match.index, fit_entries(out.match.index), config.curvature);  // (6.19)
   if (!c.ok()) return;
   const double task_z_up = T_abs_tf.linear()(2, 2) >= 0.0 ? 1.0 : -1.0;
   out.kappa = c->fit.kappa;

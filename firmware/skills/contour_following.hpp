@@ -41,6 +41,10 @@ struct ContourVisionConfig {
   double k_cam = 21.2;       ///< camera-setup stiffness (N/mm), (6.14)
   double k_inv_tool = 0.09;  ///< tool compliance (mm/N), (6.16), (6.21)
   int m = 9;                 ///< entries per curvature fit (6.19)
+  /// > 0: the fit spans about this arc length (mm) instead: the odd number of entries at the
+  /// log's spacing around the match, at least 5 and at most m. A fixed count stretches with the
+  /// speed (9 entries at 150 mm/s span 48 mm and flatten the peaks).
+  double curvature_window_mm = 0.0;
   double T_vs_s = 0.04;      ///< vision period (s), (6.17)
   vision::CurvatureConfig curvature{};
   bool compliance_in_feedforward = true;  ///< apply (6.21) (off: κ^ee = κ)
@@ -112,6 +116,7 @@ class ContourVision {
 
  private:
   double largest_curvature(int from) const;
+  int fit_entries(double match_index) const;  ///< m for (6.19) at the match (curvature_window_mm)
 
   path::PathLog log_;
 };

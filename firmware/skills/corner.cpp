@@ -224,11 +224,21 @@ CornerVisionResult CornerVision::step(const vision::ImageView& image, const Cont
     }
     // Beyond the book (§7.4): the top lines must see the edge too (only where it matters: above
     // the speed the centre lines alone see corners at).
-    if (!pending_ && corner.look_ahead_rows > 0.0 && std::abs(in.v_x) > corner.look_ahead_above_mm_s) {
+    if (!pending_ && corner.look_ahead_rows > 0.0 &&
+        (corner.look_ahead_always || std::abs(in.v_x) > corner.look_ahead_above_mm_s)) {
       vision::ScanConfig ahead = contour.scan;
       ahead.frame.u_c = 0.5 * (image.width() - 1);
       ahead.frame.v_c = 0.5 * (image.height() - 1) - corner.look_ahead_rows;
-      out.look_ahead_edge = vision::scan_contour(image, ahead).ok();
+      const vision::ContourScan scan = vision::scan_contour(image, ahead);
+      out.look_ahead_edge = scan.ok();
+      if (scan.ok()) {
+        // Where the contour runs beyond the optical axis (the cruise-speed preview's far end).
+        const auto p = image_line_to_plane({scan.tangent.point_x, scan.tangent.point_y, scan.tangent.theta}, in, contour);
+        if (p.ok()) {
+          out.ahead_valid = true;
+          out.ahead_contour = Vec2(p->x, p->y);
+        }
+      }
     }
   } else if (!corner_known() && have_line_ && !ee_turning_fast) {
     const auto prev = plane_line_to_image(last_contour_, in, contour);
@@ -342,6 +352,26 @@ double CornerPlanner::curve_limited(double v, double kappa_ahead, bool feedforwa
   return v < cap ? v : cap;
 }
 
+double CornerPlanner::cruise_limited(double v, const CornerPlannerInput& in) const {
+  if (!config.cruise) return curve_limited(v, in.kappa_ahead, in.feedforward);
+  // No preview (the tool not matched in the log, e.g. after a corner restarted it): chapter 7's
+  // caps, at no more than the speed the centre lines alone see corners at.
+  double cap = in.cruise_valid ? in.cruise_target
+                               : curve_limited(v < config.v_centre_limit ? v : config.v_centre_limit, in.kappa_ahead,
+                                               in.feedforward);
+  const double bound = config.cruise_force_bound;
+  const double e = std::abs(in.force_error);
+  if (bound > 0.0 && e > 0.5 * bound) {
+    // Past three quarters the speed falls, at up to the planner's deceleration at the bound.
+    const double a = in.cruise_valid && in.cruise_accel > 0.0 ? in.cruise_accel : config.a_slow_down;
+    const double over = e > 0.75 * bound ? (e - 0.75 * bound) / (0.25 * bound) : 0.0;
+    const double governed = v_ - a * in.dt_s * (over < 1.0 ? over : 1.0);
+    const double floor = governed < config.v_corner ? config.v_corner : governed;
+    cap = floor < cap ? floor : cap;
+  }
+  return v < cap ? v : cap;
+}
+
 CornerPlannerOutput CornerPlanner::step(const CornerPlannerInput& in) {
   const CornerPlannerConfig& c = config;
   if (v_ < 0.0) v_ = c.v_normal;
@@ -384,9 +414,11 @@ CornerPlannerOutput CornerPlanner::step(const CornerPlannerInput& in) {
       }
       const bool blind = blind_hold_ > 0.0 && c.v_normal > c.v_centre_limit;
       state_ = blind ? CornerState::look_ahead : CornerState::normal;
-      const double target = curve_limited(blind ? c.v_centre_limit : c.v_normal, in.kappa_ahead, in.feedforward);
-      v_ = v_ > target ? (v_ - c.a_slow_down * in.dt_s > target ? v_ - c.a_slow_down * in.dt_s : target)
-                       : (v_ + c.a_speed_up * in.dt_s < target ? v_ + c.a_speed_up * in.dt_s : target);
+      const double target = cruise_limited(blind ? c.v_centre_limit : c.v_normal, in);
+      const bool planned = c.cruise && in.cruise_valid && in.cruise_accel > 0.0;
+      const double down = (planned ? in.cruise_accel : c.a_slow_down) * in.dt_s;
+      const double up = (planned ? (in.cruise_accel < c.cruise_speed_up ? in.cruise_accel : c.cruise_speed_up) : c.a_speed_up) * in.dt_s;
+      v_ = v_ > target ? (v_ - down > target ? v_ - down : target) : (v_ + up < target ? v_ + up : target);
       break;
     }
     case CornerState::slow_down: {
@@ -423,7 +455,7 @@ CornerPlannerOutput CornerPlanner::step(const CornerPlannerInput& in) {
       inside_turn(in, out);
       break;
     case CornerState::speed_up: {
-      const double limit = curve_limited(c.v_normal, in.kappa_ahead, in.feedforward);
+      const double limit = cruise_limited(c.v_normal, in);
       v_ += c.a_speed_up * in.dt_s;
       if (v_ >= limit) {
         v_ = limit;

@@ -50,6 +50,8 @@ struct CornerVisionConfig {
   /// The look-ahead scan runs only while the commanded speed is above this (mm/s), the only
   /// case the planner uses it in (the skill sets it to CornerPlannerConfig::v_centre_limit).
   double look_ahead_above_mm_s = 50.0;
+  /// Scan the look-ahead lines at every speed (the adaptive cruise speed's preview needs them).
+  bool look_ahead_always = false;
 };
 
 enum class CornerEventKind : std::uint8_t { none, detected, refined };
@@ -70,6 +72,8 @@ struct CornerVisionResult {
   vision::CornerStatus corner_status = vision::CornerStatus::straight;
   CornerEvent event{};
   bool look_ahead_edge = true;  ///< the top lines see an edge (or the look-ahead is off)
+  bool ahead_valid = false;     ///< the look-ahead lines measured the contour:
+  Vec2 ahead_contour = Vec2::Zero();  ///< a point of it in the plane (abs, mm; not offset)
   bool contour_jumped = false;  ///< the scan's tangent turned by more than a corner: not used
 };
 
@@ -147,6 +151,18 @@ struct CornerPlannerConfig {
   /// v ≤ √(feedback_curve_coeff/κ), feedback_curve_coeff = ½|F_d|·K^tr·K^f·k_inv (mm²/s²·mm,
   /// set from the subtask; 0: no such cap).
   double feedback_curve_coeff = 0.0;
+  /// The subtask's speed is `adaptive`: v_normal is a cruise speed and the planned target of
+  /// skills/cruise_speed.hpp (CornerPlannerInput::cruise_*) replaces both curvature caps above,
+  /// at the tangential acceleration the joints allow.
+  bool cruise = false;
+  /// The cruise's force governor (beyond the book; as a machining feed-rate override holds the
+  /// cutting force): the normal force's error |F_y − F^d| should stay within this bound (N; 0:
+  /// off). Past half of it the speed no longer rises; past three quarters it falls, the faster
+  /// the nearer the error is to the bound (the full deceleration at it): the error a task-frame
+  /// lag e causes is v·e/(K^f·k_inv), so it shrinks with v.
+  double cruise_force_bound = 0.0;
+  /// mm/s²: the cruise speeds up at no more than this (it slows down at what the joints allow).
+  double cruise_speed_up = 150.0;
 };
 
 /// Where the optical axis should be while the camera has no contour under it past a corner:
@@ -166,6 +182,10 @@ struct CornerPlannerInput {
   bool look_ahead_edge = true;
   double kappa_ahead = 0.0;     ///< largest |κ| of the tool path ahead (1/mm), from the path log
   bool feedforward = true;      ///< (6.20) is available (the tool is matched in the path log)
+  bool cruise_valid = false;    ///< a cruise plan from a fresh preview (config.cruise)
+  double cruise_target = 0.0;   ///< mm/s (skills/cruise_speed.hpp)
+  double cruise_accel = 0.0;    ///< mm/s²
+  double force_error = 0.0;     ///< F_y − F^d (N), for the cruise's force governor
 };
 
 struct CornerPlannerOutput {
@@ -191,12 +211,15 @@ class CornerPlanner {
   void reset();
   CornerPlannerOutput step(const CornerPlannerInput& in);
   CornerState state() const { return state_; }
+  /// Starts from this speed instead of v_normal (an adaptive cruise entered while moving).
+  void set_speed(double v) { v_ = v; }
   const CornerEvent& corner() const { return corner_; }
 
  private:
   void corner_arc(const CornerPlannerInput& in, CornerPlannerOutput& out);   // convex: (7.5)
   void inside_turn(const CornerPlannerInput& in, CornerPlannerOutput& out);  // concave
   double curve_limited(double v, double kappa_ahead, bool feedforward) const;  // the speed a curve ahead allows
+  double cruise_limited(double v, const CornerPlannerInput& in) const;          // the same, planned
 
   CornerState state_ = CornerState::normal;
   double v_ = -1.0;  ///< current set-point (negative: not started)

@@ -5,6 +5,8 @@
 
 #include <cstdint>
 
+#include "path/speed_preview.hpp"
+
 namespace visforce::skills {
 
 struct CornerPayload {
@@ -18,6 +20,16 @@ struct CornerPayload {
   bool look_ahead_edge = true;            ///< the top lines see an edge (§7.4)
   double kappa_ahead = 0.0;               ///< largest |κ| of the tool path between tool and camera (1/mm)
   bool feedforward = false;               ///< the tool is matched in the path log: (6.20) is available
+  // The adaptive cruise speed's preview of the path ahead (path/speed_preview.hpp), when the
+  // subtask's speed is `adaptive`: station i lies i·preview_station_mm ahead of the tool centre
+  // at the exposure, (preview_x, preview_y).
+  float preview_x = 0.0f, preview_y = 0.0f;  ///< mm, abs
+  float preview_station_mm = 0.0f;
+  float preview_r_AB_mm = 0.0f;    ///< the chord the end-effector turn was computed for
+  std::uint8_t preview_kappa = 0;  ///< stations with κ
+  std::uint8_t preview_turn = 0;   ///< stations with the end-effector turn φ'
+  float kappa[path::kPreviewStations] = {};    ///< 1/mm
+  float ee_turn[path::kPreviewStations] = {};  ///< rad/mm
 };
 
 }  // namespace visforce::skills

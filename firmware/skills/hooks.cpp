@@ -6,6 +6,7 @@
 #include "partitions/skill_hooks.hpp"
 #include "path/feedforward.hpp"
 #include "skills/corner_payload.hpp"
+#include "skills/cruise_speed.hpp"
 #include "skills/probe_distance.hpp"
 #include "skills/registry.hpp"
 
@@ -63,6 +64,7 @@ ContourVisionConfig contour_vision_config(const VisionContext& ctx) {
   c.k_cam = cfg.camera.stiffness_n_mm;
   c.k_inv_tool = cfg.tool.compliance_mm_n;
   c.m = p.curvature_m;
+  c.curvature_window_mm = p.curvature_window_mm;
   c.T_vs_s = cfg.vision.rate_hz > 0.0 ? 1.0 / cfg.vision.rate_hz : 0.04;
   c.curvature = p.curvature;
   c.compliance_in_feedforward = p.compliance_in_feedforward;
@@ -209,6 +211,11 @@ void contour_following_limits(const partitions::FirmwareConfig& config, const tf
 // visual servoing`) and `corner_following` (§7's program) name the same skill.
 
 
+struct LookAheadMemory {
+  bool valid = false;
+  Vec2 point = Vec2::Zero();  ///< the contour the look-ahead lines last saw (plane, abs)
+};
+
 struct CornerVisionState {
   CornerVision vision;
   std::uint32_t path_index = 0;
@@ -216,6 +223,7 @@ struct CornerVisionState {
   TimeUs last_exposure_us = -1;
   double prev_ee_angle = 0.0;
   TimeUs prev_t = -1;
+  LookAheadMemory ahead{};
 };
 CornerVisionState g_corner_vision;
 
@@ -225,8 +233,50 @@ struct CornerControlState {
   CornerState last_state = CornerState::normal;
   double v_spec = 0.0;
   TimeUs last_prepare_us = -1;  ///< the planner's last cycle
+  CruiseConfig cruise{};
+  double force_setpoint = 0.0;  ///< F^d of the normal direction (N)
 };
 CornerControlState g_corner_control;
+
+/// The adaptive cruise speed's preview (path/speed_preview.hpp) from the tool's place in the
+/// log at the exposure: the predicted match (6.17) moved back by the prediction's v_x·T^vs.
+void fill_preview(const CornerVision& vision, const CornerVisionResult& c, const ContourImageInput& in,
+                  const VisionContext& ctx, bool adaptive, LookAheadMemory& ahead, CornerPayload& payload) {
+  payload.preview_kappa = payload.preview_turn = 0;
+  const ContourVisionConfig& cv = vision.pipeline().config;
+  const path::PathLog& log = vision.pipeline().log();
+  // The look-ahead lines lose the contour where it bends away sharply (the plate's peaks): the
+  // last point they saw serves while it still lies beyond the newest logged entry.
+  if (c.ahead_valid) {
+    ahead.valid = true;
+    ahead.point = c.ahead_contour;
+  } else if (ahead.valid && !log.empty()) {
+    const path::PathEntry& e = log.newest();
+    const double t = e.theta + log.tangent_sign * 1.5707963267948966;  // the direction of travel
+    ahead.valid = (ahead.point.x() - e.x) * std::cos(t) + (ahead.point.y() - e.y) * std::sin(t) > 1.0;
+  }
+  if (!adaptive || !c.contour.matched) return;
+  const Pose T_abs_tf = ctx.pose.T_abs_ee * ctx.pose.T_ee_tf;
+  const DoubleContactGeometry g = geometry_at_depth(T_abs_tf, ctx.T_abs_cam, c.contour.depth_mm);
+  path::SpeedPreviewConfig pc;
+  pc.station_mm = g_parameters.cruise.station_mm;
+  pc.kappa_window_mm = g_parameters.cruise.kappa_window_mm;
+  pc.r_AB_mm = g.r_AB.norm();
+  pc.r_t = cv.r_t;
+  pc.offset_sign = cv.offset_sign;
+  const double s_tool = c.contour.match.s - in.v_x * cv.T_vs_s;
+  const path::SpeedPreview pv = path::speed_preview(log, s_tool, pc, ahead.valid ? &ahead.point : nullptr);
+  payload.preview_r_AB_mm = static_cast<float>(pc.r_AB_mm);
+  payload.preview_x = static_cast<float>(c.contour.tool_actual.x);
+  payload.preview_y = static_cast<float>(c.contour.tool_actual.y);
+  payload.preview_station_mm = static_cast<float>(pv.station_mm);
+  payload.preview_kappa = static_cast<std::uint8_t>(pv.n_kappa);
+  payload.preview_turn = static_cast<std::uint8_t>(pv.n_turn);
+  for (int i = 0; i < path::kPreviewStations; ++i) {
+    payload.kappa[i] = pv.kappa[i];
+    payload.ee_turn[i] = pv.ee_turn[i];
+  }
+}
 
 void corner_vision_enter(void* s, const VisionContext& ctx) {
   auto& st = *static_cast<CornerVisionState*>(s);
@@ -235,6 +285,7 @@ void corner_vision_enter(void* s, const VisionContext& ctx) {
   st.path_index = 0;
   st.payload = {};
   st.prev_t = -1;
+  st.ahead = {};
 }
 
 bool corner_vision_process(void* s, const VisionContext& ctx, VisionResult& r) {
@@ -247,6 +298,8 @@ bool corner_vision_process(void* s, const VisionContext& ctx, VisionResult& r) {
   st.last_exposure_us = ctx.exposure_us;
   st.vision.corner = g_parameters.corner_vision;
   st.vision.corner.look_ahead_above_mm_s = g_parameters.corner.v_centre_limit;
+  const bool adaptive = ctx.spec != nullptr && ctx.spec->dir[0].adaptive;
+  st.vision.corner.look_ahead_always = adaptive;
   st.vision.corner.detector.scan = st.vision.contour.scan;
   st.vision.corner.detector.object_side = st.vision.contour.offset_sign;
   const ContourImageInput in = image_input(ctx);
@@ -285,6 +338,7 @@ bool corner_vision_process(void* s, const VisionContext& ctx, VisionResult& r) {
   st.payload.look_ahead_edge = c.look_ahead_edge;
   st.payload.kappa_ahead = c.contour.kappa_ahead;
   st.payload.feedforward = c.contour.matched;
+  fill_preview(st.vision, c, in, ctx, adaptive, st.ahead, st.payload);
   fill_contour(c.contour, st.vision.contour.depth_mm, r);
   fill_path(c.contour, st.vision.pipeline().log(), st.vision.pipeline().log().tangent_sign, st.path_index, r);
   r.corner_state = static_cast<std::uint8_t>(st.vision.corner_pending() ? 1 : 0);
@@ -319,10 +373,56 @@ void corner_control_enter(void* s, const ControlContext& ctx) {
     st.planner.config.feedback_curve_coeff =
         0.5 * std::abs(f.setpoint) * ctx.spec->dir[5].tracking.gain * f.gain * f.compliance;
   }
+  // `x: velocity V adaptive`: V is a cruise speed (skills/cruise_speed.hpp).
+  st.planner.config.cruise = ctx.spec != nullptr && ctx.spec->dir[0].adaptive;
+  if (st.planner.config.cruise) {
+    const CruiseParameters& cp = g_parameters.cruise;
+    st.cruise.qdot_max = ctx.config->robot.limits.qdot_max;
+    st.cruise.qddot_max = ctx.config->robot.limits.qddot_max;
+    st.cruise.speed_share = cp.speed_share;
+    st.cruise.accel_share = cp.accel_share;
+    st.cruise.max_accel = cp.max_accel;
+    // c_f = ΔF_max·K^tr·K^f·k_inv/ρ with ΔF_max = force_share·|F^d| (cruise_speed.hpp).
+    st.cruise.force_coeff = 0.0;
+    if (ctx.spec->dir[1].type == tff::ControlType::force && ctx.spec->dir[5].type == tff::ControlType::tracking &&
+        cp.feedforward_residual > 0.0) {
+      const tff::ForceTerm& f = ctx.spec->dir[1].force;
+      st.cruise.force_coeff = cp.force_share * std::abs(f.setpoint) * ctx.spec->dir[5].tracking.gain * f.gain *
+                              f.compliance / cp.feedforward_residual;
+    }
+    if (!planner_continues) st.planner.set_speed(std::abs(ctx.V_tf_cmd_prev(0)));
+    st.planner.config.cruise_force_bound = 0.0;
+    if (ctx.spec->dir[1].type == tff::ControlType::force) {
+      st.force_setpoint = ctx.spec->dir[1].force.setpoint;
+      st.planner.config.cruise_force_bound = cp.force_bound_share * std::abs(st.force_setpoint);
+    }
+  }
   if (!continuing) {
     st.seen_corner = st.seen_refine = 0;
     st.last_state = CornerState::normal;
   }
+}
+
+/// The cruise plan from the latest preview (the subtask's speed is adaptive).
+void plan_cruise_speed(const CornerControlState& st, const ControlContext& ctx, const CornerPayload& p,
+                       CornerPlannerInput& in) {
+  if (!st.planner.config.cruise || p.preview_kappa == 0 || ctx.J_ee == nullptr) return;
+  path::SpeedPreview pv;
+  pv.n_kappa = p.preview_kappa;
+  pv.n_turn = p.preview_turn;
+  pv.station_mm = static_cast<double>(p.preview_station_mm);
+  for (int i = 0; i < path::kPreviewStations; ++i) {
+    pv.kappa[i] = p.kappa[i];
+    pv.ee_turn[i] = p.ee_turn[i];
+  }
+  const double travelled =
+      std::hypot(in.tool.x - static_cast<double>(p.preview_x), in.tool.y - static_cast<double>(p.preview_y));
+  CruiseConfig cfg = st.cruise;
+  cfg.unseen_turn = p.preview_r_AB_mm > 0.0f ? 2.0 / static_cast<double>(p.preview_r_AB_mm) : 0.0;
+  const CruisePlan plan = plan_cruise(pv, travelled, st.planner.config.v_normal, feed_joint_rates(*ctx.J_ee, ctx.T_ee_tf), cfg);
+  in.cruise_valid = true;
+  in.cruise_target = plan.target;
+  in.cruise_accel = plan.accel;
 }
 
 void corner_control_prepare(void* s, const ControlContext& ctx, tff::TaskInputs& inputs, SkillControlOutput& out) {
@@ -336,8 +436,10 @@ void corner_control_prepare(void* s, const ControlContext& ctx, tff::TaskInputs&
   in.task_z_up = task_z_up(ctx.T_abs_tf);
   in.F_y = ctx.W_tf(1);
   in.F_x = ctx.W_tf(0);
+  in.force_error = in.F_y - st.force_setpoint;
   CornerPayload p;
   if (ctx.vision != nullptr && ctx.vision_info.usable() && get_payload(*ctx.vision, p)) {
+    plan_cruise_speed(st, ctx, p, in);
     in.look_ahead_edge = p.look_ahead_edge;
     in.kappa_ahead = p.kappa_ahead;
     in.feedforward = p.feedforward;

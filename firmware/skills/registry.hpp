@@ -29,6 +29,21 @@ const partitions::SkillHooks* find_skill(partitions::SkillId id);
 /// Parameters of the skills that the firmware configuration (partitions::FirmwareConfig) does
 /// not carry: gains and thresholds of the skill layer. Defaults are the book's (docs/skills.md);
 /// a scenario's firmware section may set them before the partitions start (skill_parameters()).
+/// The adaptive cruise speed's parameters (docs/skills.md, "Adaptive cruise speed").
+struct CruiseParameters {
+  double station_mm = 4.0;        ///< preview station spacing (path/speed_preview.hpp)
+  double kappa_window_mm = 10.0;  ///< arc length of each station's κ
+  double speed_share = 0.85;      ///< of each joint's speed limit for the feed
+  double accel_share = 0.5;       ///< of each joint's acceleration limit for the tangential acceleration
+  /// The force error the curves may cause, as a share of |F^d| (the rest: noise, transients).
+  double force_share = 0.1;
+  /// ρ: the feedforward's residual relative to v·κ, measured (docs/skills.md).
+  double feedforward_residual = 0.07;
+  double max_accel = 2000.0;      ///< mm/s²
+  /// The force governor's bound on |F_y − F^d| as a share of |F^d| (CornerPlannerConfig::cruise_force_bound).
+  double force_bound_share = 1.0 / 3.0;
+};
+
 struct SkillParameters {
   // contour following (chapter 6)
   ContourControlConfig contour_control{};  ///< K_vs of (6.4), ω clamp, ω2 on/off
@@ -39,6 +54,11 @@ struct SkillParameters {
   /// were seen this far along the camera x axis, towards the edge (mm).
   double search_step_mm = 4.0;
   double max_log_x_cam_mm = 5.0;
+  /// The feedforward's curvature (6.19) over this arc length (mm) instead of a fixed m entries
+  /// (m then bounds the count, at least 5); 0: the book's fixed m.
+  double curvature_window_mm = 0.0;
+  // adaptive cruise speed (beyond the book: `x: velocity V adaptive`, skills/cruise_speed.hpp)
+  CruiseParameters cruise{};
   // corners (chapter 7)
   CornerPlannerConfig corner{};
   CornerVisionConfig corner_vision{};

@@ -11,6 +11,8 @@
 
 #include <toml++/toml.h>
 
+#include "safety/limits.hpp"
+
 #include "core/units.hpp"
 #include "rt/stage_monitor.hpp"
 #include "runner/skill_settings.hpp"
@@ -622,6 +624,10 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   r.number("firmware.safety.vision_stop_age_s", f.vision_stop_age_s);
   r.number("firmware.safety.contact_lost_s", f.contact_lost_s);
   r.number("firmware.safety.max_ft_age_ms", f.max_ft_age_ms);
+  r.number("firmware.safety.task_speed_mm_s", f.task_speed_mm_s);
+  if (!(f.task_speed_mm_s > 0.0 && f.task_speed_mm_s <= safety::kLinearSpeedCeilingMmS)) {
+    r.fail("firmware.safety.task_speed_mm_s", "must be in (0, 250] mm/s (the supervisor's ceiling)");
+  }
   if (!(f.max_ft_age_ms > 0.0)) r.fail("firmware.safety.max_ft_age_ms", "must be > 0");
   r.integer("firmware.timing.degrade_after", f.degrade_after);
   r.integer("firmware.timing.stop_after", f.stop_after);

@@ -157,6 +157,7 @@ struct FirmwareSpec {
   double vision_stop_age_s = 2.0;     ///< hold / slow_down that lasts this long trips (0: never)
   double contact_lost_s = 0.0;        ///< > 0: every subtask must keep contact; lost this long trips
   double max_ft_age_ms = 60.0;        ///< F/T sample age limit (safety/limits.hpp)
+  double task_speed_mm_s = 100.0;     ///< task_speed_linear: |v| of the task-frame command (ceiling 250)
   // [firmware.timing] (docs/timing.md): the degradation policy of both partitions.
   int degrade_after = 2;
   int stop_after = 5;

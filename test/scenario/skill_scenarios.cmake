@@ -50,6 +50,17 @@ if(TARGET visforce-emu)
       EXPECT "outcome==\"completed\"" "force.contact_lost_s==0" "truth.contact_lost_s==0"
              "speed.max_mm_s<=100")
   endforeach()
+  # Beyond the book (issue 16, item 3): the adaptive cruise speed on E.1, a seeded sample of the
+  # 20-seed campaign (tools/scripts/adaptive_speed.py, docs/skills.md): within 10 N, no contact
+  # loss, faster than the best constant set-point within the same bound (45 mm/s: 44.1 mm/s mean,
+  # 12.5 s).
+  foreach(seed 2 11 17)
+    visforce_skill_scenario(skill_sine_adaptive_seed_${seed}
+      SCENARIO ${_emu_scenarios}/sine_adaptive.toml
+      SET "scenario.seed=${seed}"
+      EXPECT "outcome==\"completed\"" "force.contact_lost_s==0" "truth.contact_lost_s==0"
+             "force.max_abs_error_N<=10" "speed.mean_mm_s>=50" "force.following_s<=11.5" "distance_mm>=549")
+  endforeach()
   # §7.4, Fig. 7.7: force only round the 90° corner: acceptable at 10 mm/s, not at 20 mm/s.
   visforce_skill_scenario(skill_corner_force_only_10
     SCENARIO ${_emu_scenarios}/corner_force_only.toml

@@ -154,6 +154,20 @@ TEST(ScenarioLoader, TheBooksSineTaskAt75) {
   EXPECT_EQ(f.program->subtasks[f.main_subtask].dir[0].velocity, 75.0);
 }
 
+TEST(ScenarioLoader, TheAdaptiveSineTaskAndItsSpeedLimit) {
+  const emu::Scenario s = emu::load_scenario(scenario_path("sine_adaptive"));
+  EXPECT_EQ(s.firmware.task_speed_mm_s, 160.0);
+  const emu::FirmwareSetup f = emu::make_firmware_setup(s, emu::ImageWindow{}, -200.0);
+  EXPECT_TRUE(f.program->subtasks[f.main_subtask].dir[0].adaptive);
+  EXPECT_FALSE(f.program->subtasks[f.main_subtask - 1].dir[0].adaptive);  // the lead-in keeps 25 mm/s
+  EXPECT_EQ(f.config.safety.task.max_linear_speed_mm_s, 160.0);
+  // --set task.x.adaptive turns it on for a constant-speed program, off here.
+  const emu::Scenario c = emu::load_scenario(scenario_path("sine_feedforward"), {"task.x.adaptive=1"});
+  EXPECT_TRUE(emu::make_firmware_setup(c, emu::ImageWindow{}, -200.0).program->subtasks[f.main_subtask].dir[0].adaptive);
+  EXPECT_NE(error_of(kMinimal, {"firmware.safety.task_speed_mm_s=300"}).find("(0, 250] mm/s"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal, {"firmware.safety.task_speed_mm_s=0"}).find("task_speed_mm_s"), std::string::npos);
+}
+
 TEST(ScenarioLoader, SkillParameters) {
   const emu::Scenario s = emu::parse_scenario(
       std::string(kMinimal) + "\n[firmware.skills]\ncurvature_m = 11\ncompliance_in_feedforward = false\n"

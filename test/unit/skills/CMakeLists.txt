@@ -7,5 +7,6 @@ visforce_unit_test(unit_skills
     test_alignment.cpp
     test_corner.cpp
     test_guarded_edge.cpp
+    test_cruise_speed.cpp
   DEPENDS visforce_skills)
 target_include_directories(unit_skills PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../vision)
