@@ -23,6 +23,7 @@
 // and beyond the last station with a known turn the turn is taken as the largest a smooth
 // contour can ask for (CruiseConfig::unseen_turn), so a short preview slows the cruise down.
 
+#include "core/frames.hpp"
 #include "core/types.hpp"
 #include "path/speed_preview.hpp"
 

@@ -118,6 +118,39 @@ TEST(CornerPlanner, CurvatureAheadCapsTheSpeed) {
   EXPECT_NEAR(out.v_x, 50.0, 1e-9);
 }
 
+// An adaptive cruise (`x: velocity V adaptive`): the plan's target at its deceleration, the
+// speed-up at most cruise_speed_up, and the force governor: hold past half its bound, slow down
+// past three quarters.
+TEST(CornerPlanner, TheCruiseFollowsThePlanAndTheForceGovernor) {
+  CornerPlanner p;
+  p.config.v_normal = 150.0;
+  p.config.cruise = true;
+  p.config.cruise_speed_up = 100.0;
+  p.config.cruise_force_bound = 10.0;
+  p.set_speed(100.0);
+  CornerPlannerInput in;
+  in.cruise_valid = true;
+  in.cruise_accel = 500.0;
+  in.cruise_target = 40.0;
+  CornerPlannerOutput out = p.step(in);
+  EXPECT_NEAR(out.v_x, 95.0, 1e-9);  // down at 500 mm/s² for 10 ms
+  for (int k = 0; k < 50; ++k) out = p.step(in);
+  EXPECT_NEAR(out.v_x, 40.0, 1e-9);
+  in.cruise_target = 150.0;
+  out = p.step(in);
+  EXPECT_NEAR(out.v_x, 41.0, 1e-9);  // up at the cruise's 100 mm/s², not the joints' 500
+  in.force_error = 6.0;               // past half the bound: hold
+  out = p.step(in);
+  EXPECT_NEAR(out.v_x, 41.0, 1e-9);
+  in.force_error = -10.0;             // at the bound: the full deceleration
+  out = p.step(in);
+  EXPECT_NEAR(out.v_x, 36.0, 1e-9);
+  in.force_error = 0.0;
+  in.cruise_valid = false;            // no preview: chapter 7's caps at v_centre_limit
+  for (int k = 0; k < 100; ++k) out = p.step(in);
+  EXPECT_NEAR(out.v_x, p.config.v_centre_limit, 1e-9);
+}
+
 // A corner detected while another is being taken (the camera runs r_AB ahead) is not lost: it
 // is taken once the first is done.
 TEST(CornerPlanner, ASecondCornerSeenDuringTheFirstIsTakenAfterIt) {
