@@ -179,11 +179,13 @@ void put_vision_state(OutputRecord& out, const partitions::VisionPartition& visi
     out.put_i(OutField::v_payload, cp.look_ahead_edge ? 1 : 0);
     out.put_f(OutField::v_payload, cp.kappa_ahead);
     out.put_i(OutField::v_payload, cp.feedforward ? 1 : 0);
-    for (float v : {cp.preview_x, cp.preview_y, cp.preview_station_mm, cp.preview_r_AB_mm}) out.put_f(OutField::v_payload, v);
+    for (float v : {cp.preview_x, cp.preview_y, cp.preview_station_mm, cp.preview_r_AB_mm}) {
+      out.put_f(OutField::v_payload, static_cast<double>(v));
+    }
     out.put_i(OutField::v_payload, cp.preview_kappa);
     out.put_i(OutField::v_payload, cp.preview_turn);
-    for (int i = 0; i < cp.preview_kappa && i < path::kPreviewStations; ++i) out.put_f(OutField::v_payload, cp.kappa[i]);
-    for (int i = 0; i < cp.preview_turn && i < path::kPreviewStations; ++i) out.put_f(OutField::v_payload, cp.ee_turn[i]);
+    for (int i = 0; i < cp.preview_kappa && i < path::kPreviewStations; ++i) out.put_f(OutField::v_payload, static_cast<double>(cp.kappa[i]));
+    for (int i = 0; i < cp.preview_turn && i < path::kPreviewStations; ++i) out.put_f(OutField::v_payload, static_cast<double>(cp.ee_turn[i]));
     return;
   }
   const std::size_t n = r.payload_size < partitions::kSkillPayloadBytes ? r.payload_size : partitions::kSkillPayloadBytes;

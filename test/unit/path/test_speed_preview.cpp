@@ -33,9 +33,9 @@ TEST(SpeedPreview, OnACircleTheEndEffectorTurnsAtOneOverTheRadius) {
     EXPECT_NO_ALLOCATION(p = speed_preview(log, 20.0, cfg, nullptr));
     ASSERT_EQ(p.n_kappa, kPreviewStations) << R;
     ASSERT_GE(p.n_turn, 10) << R;
-    for (int i = 0; i < p.n_kappa; ++i) EXPECT_NEAR(p.kappa[i], 1.0 / R, 2e-4) << R << " station " << i;
+    for (int i = 0; i < p.n_kappa; ++i) EXPECT_NEAR(static_cast<double>(p.kappa[i]), 1.0 / R, 2e-4) << R << " station " << i;
     // The chord between two polylines of 1.5 mm chords: within a percent of the circle's rate.
-    for (int i = 0; i < p.n_turn; ++i) EXPECT_NEAR(p.ee_turn[i], 1.0 / R, 0.01 / R) << R << " station " << i;
+    for (int i = 0; i < p.n_turn; ++i) EXPECT_NEAR(static_cast<double>(p.ee_turn[i]), 1.0 / R, 0.01 / R) << R << " station " << i;
   }
 }
 
@@ -46,8 +46,8 @@ TEST(SpeedPreview, AStraightPathAsksForNoTurn) {
   for (int i = 0; i < 100; ++i) log.append(2.0 * i, 0.0, -0.5 * 3.14159265358979323846, i);
   const SpeedPreview p = speed_preview(log, 10.0, SpeedPreviewConfig{}, nullptr);
   ASSERT_GT(p.n_turn, 0);
-  for (int i = 0; i < p.n_kappa; ++i) EXPECT_NEAR(p.kappa[i], 0.0, 1e-9);
-  for (int i = 0; i < p.n_turn; ++i) EXPECT_NEAR(p.ee_turn[i], 0.0, 1e-9);
+  for (int i = 0; i < p.n_kappa; ++i) EXPECT_NEAR(static_cast<double>(p.kappa[i]), 0.0, 1e-9);
+  for (int i = 0; i < p.n_turn; ++i) EXPECT_NEAR(static_cast<double>(p.ee_turn[i]), 0.0, 1e-9);
 }
 
 TEST(SpeedPreview, TheLookAheadPointReachesFurtherThanTheLog) {
@@ -61,7 +61,7 @@ TEST(SpeedPreview, TheLookAheadPointReachesFurtherThanTheLog) {
   const Vec2 ahead(110.0, 12.5);
   const SpeedPreview with = speed_preview(log, 20.0, SpeedPreviewConfig{}, &ahead);
   EXPECT_GT(with.n_turn, without.n_turn + 3);
-  for (int i = 0; i < with.n_turn; ++i) EXPECT_NEAR(with.ee_turn[i], 0.0, 1e-6);
+  for (int i = 0; i < with.n_turn; ++i) EXPECT_NEAR(static_cast<double>(with.ee_turn[i]), 0.0, 1e-6);
 }
 
 TEST(SpeedPreview, TooShortALogGivesNothing) {
