@@ -67,17 +67,6 @@ def summary_row(label, rs, bound):
             f'{min(errs):.1f}–{max(errs):.1f} | {med(means)} | {med(ts)} |' if errs else f'| {label} | 0/{len(rs)} | | | | |')
 
 
-def parse_range(text):
-    out = []
-    for part in text.split(','):
-        if '-' in part:
-            a, b = part.split('-')
-            out += list(range(int(a), int(b) + 1))
-        elif part:
-            out.append(int(part))
-    return out
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--emu', default=os.path.join(ROOT, 'build', 'host', 'bin', 'visforce-emu'))
@@ -93,6 +82,8 @@ def main():
     ap.add_argument('--markdown')
     ap.add_argument('-j', type=int, default=os.cpu_count() or 2)
     a = ap.parse_args()
+    bm = load_benchmark()
+    parse_range = bm.parse_range
     seeds = parse_range(a.seeds)
     jobs = []  # (group, label, scenario, out, sets)
     for v in [float(x) for x in a.constant.split(',') if x]:
@@ -104,7 +95,6 @@ def main():
             jobs.append(('E.1', f'adaptive, cruise {v:.0f} mm/s', os.path.join(SCEN, 'sine_adaptive.toml'),
                          os.path.join(a.out, f'e1_adapt{v:.0f}_s{s}'), [f'task.x.velocity={v}', f'scenario.seed={s}']))
     if a.shapes:
-        bm = load_benchmark()
         cases = ['E.2'] + [f'random:{s}' for s in parse_range(a.random)]
         for case in cases:
             base = bm.case_sets(a.emu, case)('6.5') + bm.PAIRINGS['6.5'] + ['scenario.duration_s=300']
