@@ -10,5 +10,7 @@ visforce_host_library(visforce_hal_posix
     posix_clock.cpp
     periodic.cpp
     memory_lock.cpp
+    pausable_time.cpp
+    cpu_affinity.cpp
   INCLUDES ${PROJECT_SOURCE_DIR}
   DEPENDS visforce_hal_interfaces Threads::Threads)

@@ -2,8 +2,9 @@
 // Real-time runs on a general-purpose host: lock the process's memory (mlockall) before the
 // periodic threads start. Without it a SCHED_FIFO thread that touches a page not yet mapped waits
 // in the kernel for the address-space lock, which an ordinary thread of the same process (the log
-// writer) may hold while the scheduler has it off the CPU for a busy process: stalls of 70-100 ms
-// on a 2-core host with two busy processes (docs/timing.md).
+// writer) may hold while the scheduler has it off the CPU for a busy process. The stalls that
+// remain with the lock are the host's own (a virtual CPU descheduled): see pausable_time.hpp and
+// docs/timing.md, "Host stalls".
 
 #include <string>
 

@@ -2,14 +2,13 @@
 
 #include <cmath>
 
-#include "hal/posix/posix_clock.hpp"
 #include "kuka361/drives.hpp"
 #include "kuka361/scaling.hpp"
 
 namespace visforce::emu {
 
 TimeUs EmuClock::now_us() const {
-  if (wall_.load(std::memory_order_acquire)) return hal::posix::monotonic_now_us() - wall_start_;
+  if (const auto* base = wall_.load(std::memory_order_acquire)) return base->now_us();
   return sim_.load(std::memory_order_acquire);
 }
 

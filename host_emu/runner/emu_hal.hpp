@@ -25,6 +25,7 @@
 #include <mutex>
 
 #include "hal/posix/inproc_can_bus.hpp"
+#include "hal/posix/pausable_time.hpp"
 #include "rt/latest_mailbox.hpp"
 #include "runner/cost_model.hpp"
 #include "runner/scenario.hpp"
@@ -39,20 +40,18 @@ namespace visforce::emu {
 inline constexpr std::size_t kEmuFrameBytes = 640 * 480;
 using EmuFrameBuffers = hal::FrameBuffers<kEmuFrameBytes>;
 
-/// The simulated clock of lockstep, or the monotonic clock since the start in real time.
+/// The simulated clock of lockstep, or in real time the emulated time of a PausableTimeBase
+/// (the monotonic clock since the start, less the host stalls).
 class EmuClock final : public hal::Clock {
  public:
   TimeUs now_us() const override;
   void set(TimeUs t) { sim_.store(t, std::memory_order_release); }
-  void use_wall_clock(TimeUs start_monotonic_us) {
-    wall_start_ = start_monotonic_us;
-    wall_.store(true, std::memory_order_release);
-  }
+  /// `base` must outlive the clock's use.
+  void use_time_base(const hal::posix::PausableTimeBase& base) { wall_.store(&base, std::memory_order_release); }
 
  private:
   std::atomic<TimeUs> sim_{0};
-  std::atomic<bool> wall_{false};
-  TimeUs wall_start_ = 0;
+  std::atomic<const hal::posix::PausableTimeBase*> wall_{nullptr};
 };
 
 /// The partitions' stage stamps (hal/stage_clock.hpp).

@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "hal/posix/cpu_affinity.hpp"
 #include "hal/posix/memory_lock.hpp"
 #include "hal/posix/periodic.hpp"
 #include "hal/posix/posix_clock.hpp"
@@ -54,7 +55,22 @@ struct HostTiming {
   std::vector<TimeUs> control_lateness, vision_lateness;
   std::string control_scheduling, vision_scheduling;  ///< the threads' policy ("SCHED_FIFO priority 50", or why not)
   std::string memory_lock;  ///< what hal::posix::lock_memory_for_realtime() did
+  hal::posix::HostStallRecord stalls;  ///< the pauses of emulated time (real time)
+  double stall_pause_ms = 0.0;
 };
+
+// The CPU the real-time threads share: the scenario's, or the last one this process may use.
+int realtime_cpu(int wanted) {
+  const std::vector<int> cpus = hal::posix::allowed_cpus();
+  if (wanted < 0) return cpus.empty() ? -1 : cpus.back();
+  if (std::find(cpus.begin(), cpus.end(), wanted) == cpus.end()) {
+    std::string list;
+    for (int c : cpus) list += (list.empty() ? "" : " ") + std::to_string(c);
+    throw ScenarioError("runner.realtime_cpu = " + std::to_string(wanted) + ": this process may run on CPUs " + list +
+                        " only");
+  }
+  return wanted;
+}
 
 // p50 / p99 / max of a sample (nearest rank); zeros for none.
 nlohmann::ordered_json lateness_json(std::vector<TimeUs> v) {
@@ -367,8 +383,12 @@ class Emulation {
 
   void run_realtime() {
     dev_->enable_can_locking();
-    const TimeUs start = hal::posix::monotonic_now_us();
-    dev_->clock().use_wall_clock(start);
+    // Emulated time: the monotonic clock, held still while the host does not run the world
+    // (docs/timing.md, "Host stalls").
+    hal::posix::PausableTimeBase time_base(hal::posix::monotonic_now_us());
+    dev_->clock().use_time_base(time_base);
+    const int cpu = realtime_cpu(s_.runner.realtime_cpu);
+    const TimeUs pause_beyond = static_cast<TimeUs>(std::llround(s_.runner.host_stall_pause_ms * 1e3));
     const TimeUs end_limit = static_cast<TimeUs>(std::llround(s_.runner.duration_s * 1e6));
     std::atomic<bool> stop_writer{false};
     std::mutex stats_mutex;
@@ -393,6 +413,9 @@ class Emulation {
     wo.period_us = static_cast<TimeUs>(std::llround(1e6 / s_.runner.physics_rate_hz));
     wo.fifo_priority = 60;
     wo.quiet = true;
+    wo.cpu = cpu;
+    wo.time_base = &time_base;
+    wo.pause_beyond_us = pause_beyond;
     auto world_step = [&](const hal::Activation&) {
       const TimeUs t = dev_->clock().now_us();
       world_->advance_to(t);
@@ -412,11 +435,13 @@ class Emulation {
     co.period_us = control_period_us_;
     co.fifo_priority = 50;
     co.quiet = true;
+    co.cpu = cpu;
+    co.time_base = &time_base;
     // The partitions get their release (the board's tick) besides the time they run at, so
     // that their monitors' deadlines include the activation lateness.
     auto control_step = [&](const hal::Activation& a) {
       const auto h0 = Clock::now();
-      control_->step(dev_->clock().now_us(), a.release_us - start);
+      control_->step(dev_->clock().now_us(), a.release_us);
       const double us = seconds_since(h0) * 1e6;
       std::lock_guard<std::mutex> g(stats_mutex);
       if (host_.control_lateness.size() < host_.control_lateness.capacity()) {
@@ -430,9 +455,11 @@ class Emulation {
     vo.period_us = static_cast<TimeUs>(std::llround(vision_period));
     vo.fifo_priority = 40;
     vo.quiet = true;
+    vo.cpu = cpu;
+    vo.time_base = &time_base;
     auto vision_step = [&](const hal::Activation& a) {
       const auto h0 = Clock::now();
-      vision_->step(dev_->clock().now_us(), a.release_us - start);
+      vision_->step(dev_->clock().now_us(), a.release_us);
       const double us = seconds_since(h0) * 1e6;
       std::lock_guard<std::mutex> g(stats_mutex);
       if (host_.vision_lateness.size() < host_.vision_lateness.capacity()) {
@@ -474,6 +501,8 @@ class Emulation {
       host_.vision_scheduling = vision_thread.scheduling_note();
       host_.control_missed_releases = control_thread.missed_releases();
       host_.vision_missed_releases = vision_thread.missed_releases();
+      host_.stalls = time_base.stalls();
+      host_.stall_pause_ms = s_.runner.host_stall_pause_ms;
       sim_end_us_ = dev_->clock().now_us();
       progress(static_cast<double>(sim_end_us_) * 1e-6, seconds_since(wall0), 0.0, true);
     }
@@ -511,6 +540,21 @@ class Emulation {
     j["vision"] = {{"steps", host_.vision_us.n}, {"max_us", host_.vision_us.max}, {"mean_us", host_.vision_us.mean()}};
     j["wall_time_s"] = wall_s_;
     write_json(opt_.out_dir + "/host_timing.json", j);
+  }
+
+  // timing.host_stalls: the times the host did not run the world for longer than the pause
+  // limit, during which emulated time stood still (docs/timing.md, "Host stalls").
+  nlohmann::ordered_json host_stalls_json() const {
+    const hal::posix::HostStallRecord& r = host_.stalls;
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < std::min<std::size_t>(r.count, hal::posix::HostStallRecord::kKept); ++i) {
+      list.push_back({{"at_s", static_cast<double>(r.at_us[i]) * 1e-6}, {"ms", static_cast<double>(r.length_us[i]) * 1e-3}});
+    }
+    return {{"pause_beyond_ms", host_.stall_pause_ms},
+            {"count", r.count},
+            {"total_ms", static_cast<double>(r.total_us) * 1e-3},
+            {"max_ms", static_cast<double>(r.max_us) * 1e-3},
+            {"first", list}};
   }
 
   // timing.control / timing.vision: the partitions' own monitors (lockstep: the charged and
@@ -574,6 +618,7 @@ class Emulation {
       v["scheduling"] = host_.vision_scheduling;
     }
     timing["vision"] = v;
+    if (rt_mode) timing["host_stalls"] = host_stalls_json();
     return timing;
   }
 

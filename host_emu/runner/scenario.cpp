@@ -341,6 +341,8 @@ void check_ranges(const Reader& r, const Scenario& s) {
   r.range("runner.grab_ms", n.grab_ms, 0.0, 1e4, true);
   r.range("runner.can_bitrate", n.can_bitrate, 1e4, 1e6);
   r.range("runner.tail_s", n.tail_s, 0.0, 1e3);
+  r.range("runner.host_stall_pause_ms", n.host_stall_pause_ms, 0.0, 1e4);
+  r.range("runner.realtime_cpu", n.realtime_cpu, -1, 4095);
   const FirmwareSpec& f = s.firmware;
   r.range("firmware.control_rate_hz", f.control_rate_hz, 1.0, 1e4);
   r.range("firmware.force_filter_hz", f.force_filter_hz, 1e-3, 0.5 * f.control_rate_hz);
@@ -554,6 +556,8 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   r.number("runner.grab_ms", s.runner.grab_ms);
   r.number("runner.can_bitrate", s.runner.can_bitrate);
   r.number("runner.tail_s", s.runner.tail_s);
+  r.number("runner.host_stall_pause_ms", s.runner.host_stall_pause_ms);
+  r.integer("runner.realtime_cpu", s.runner.realtime_cpu);
   if (!(s.runner.physics_rate_hz >= 1000.0)) r.fail("runner.physics_rate_hz", "must be at least 1000 Hz");
 
   read_robot(r, "plant.robot", s.robot, true);

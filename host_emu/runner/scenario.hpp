@@ -179,6 +179,11 @@ struct RunnerSpec {
   double grab_ms = kNaN;          ///< exposure → frame complete; NaN: T_vs
   double can_bitrate = 1e6;
   double tail_s = 0.2;            ///< simulated time after the program ends
+  /// Real time: a wake-up of the world thread later than this holds emulated time still for the
+  /// stall (the host did not run the emulation); 0 turns the pause off (docs/timing.md).
+  double host_stall_pause_ms = 5.0;
+  /// Real time: the CPU the world and partition threads share; -1: the last one allowed.
+  int realtime_cpu = -1;
 };
 
 /// [timing]: execution time injected into the partitions' stages (docs/timing.md), by stage

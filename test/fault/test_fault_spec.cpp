@@ -118,5 +118,17 @@ TEST(ScenarioLoaderFuzzFindings, ValuesThatWouldOverflowOrHangAreErrors) {
   EXPECT_EQ(load_error({"plant.camera.window=[64, 48]"}), "");
 }
 
+TEST(ScenarioLoaderRealTimeKeys, TheHostStallPauseAndTheCpu) {
+  const emu::Scenario d = load_with({});
+  EXPECT_EQ(d.runner.host_stall_pause_ms, 5.0);
+  EXPECT_EQ(d.runner.realtime_cpu, -1);
+  const emu::Scenario s = load_with({"runner.host_stall_pause_ms=0", "runner.realtime_cpu=0"});
+  EXPECT_EQ(s.runner.host_stall_pause_ms, 0.0);
+  EXPECT_EQ(s.runner.realtime_cpu, 0);
+  EXPECT_NE(load_error({"runner.host_stall_pause_ms=-1"}).find("runner.host_stall_pause_ms: must be in"), std::string::npos);
+  EXPECT_NE(load_error({"runner.realtime_cpu=-2"}).find("runner.realtime_cpu: must be in"), std::string::npos);
+  EXPECT_NE(load_error({"runner.realtime_cpu=1.5"}).find("runner.realtime_cpu"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace visforce::test

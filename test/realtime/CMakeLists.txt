@@ -3,7 +3,7 @@
 # timing.md), interrupted runs. Each test runs alone (RUN_SERIAL): a parallel test's load would
 # change what is measured. Labelled `threads` (also run under host-tsan).
 visforce_unit_test(realtime_emu
-  SOURCES test_realtime.cpp test_interrupt.cpp
+  SOURCES test_realtime.cpp test_interrupt.cpp test_host_stall.cpp
   DEPENDS visforce_emu_runner
   RUN_SERIAL
   TIMEOUT 300)
