@@ -4,11 +4,15 @@
 //                    [--fault KIND[:ARGS][@FROM[-TO]] ...]
 //                    [--frames [--frames-every N] [--frames-from S] [--frames-to S]]
 //   visforce-emu check SCENARIO.toml [--set key=value ...]
+//   visforce-emu sweep SCENARIO.toml --grid KEY=V1,V2,... [--grid ...] --seeds A-B --out DIR [-j N]
+//                      [--set key=value ...] [--emit-jobs FILE] [--no-plots]
+//   visforce-emu sweep-merge DIR... [--out DIR] [--no-plots]
 //
 // Exit status: 0 when the run finished and wrote its outputs (whatever the task's outcome,
 // which summary.json and the last line report), 2 for a usage or scenario error, 1 otherwise;
 // 130 (SIGINT) or 143 (SIGTERM) for an interrupted run, which still flushes its logs and writes
-// its summary (outcome "interrupted"). A second signal ends the process at once.
+// its summary (outcome "interrupted"). A second signal ends the process at once. sweep and
+// sweep-merge: 0 when every run left a summary, 1 otherwise, 2 for a usage or scenario error.
 
 #include <signal.h>
 
@@ -18,6 +22,7 @@
 #include <exception>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -26,6 +31,7 @@
 #include "runner/firmware_setup.hpp"
 #include "runner/run.hpp"
 #include "runner/scenario.hpp"
+#include "runner/sweep.hpp"
 #include "runner/world.hpp"
 
 namespace {
@@ -144,6 +150,31 @@ int main(int argc, char** argv) {
   chk->add_option("scenario", check_scenario, "scenario file")->required();
   chk->add_option("--set", check_sets, "overrides, as for run");
 
+  visforce::emu::SweepSpec sweep;
+  std::vector<std::string> sweep_grid;
+  std::string sweep_seeds = "1", emit_jobs;
+  bool sweep_no_plots = false;
+  CLI::App* sw = app.add_subcommand("sweep", "run every combination of a grid of scenario values over a range of seeds, in "
+                                             "parallel; DIR/sweep.csv, plots and a table (docs/user-guide.md, Sweeps)");
+  sw->add_option("scenario", sweep.scenario, "scenario file")->required();
+  sw->add_option("--grid", sweep_grid, "KEY=V1,V2,...: a scenario key and its values (repeatable; every combination runs)")
+      ->required();
+  sw->add_option("--seeds", sweep_seeds, "seed range A-B (default 1)");
+  sw->add_option("--out", sweep.out_dir, "output directory (created)")->required();
+  sw->add_option("-j,--jobs", sweep.jobs, "runs at a time (default: the number of CPUs)")->check(CLI::Range(1, 4096));
+  sw->add_option("--set", sweep.sets, "overrides for every run, as for run");
+  sw->add_option("--emit-jobs", emit_jobs, "write one command line per run into FILE instead of running them");
+  sw->add_flag("--no-plots", sweep_no_plots, "do not plot the metrics");
+  sw->add_flag("--quiet", quiet, "no progress lines");
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  bool merge_no_plots = false;
+  CLI::App* mg = app.add_subcommand("sweep-merge", "collect the results of sweep folders (e.g. run from --emit-jobs) into one "
+                                                   "sweep.csv");
+  mg->add_option("dirs", merge_dirs, "sweep folders (each with its sweep_plan.json)")->required();
+  mg->add_option("--out", merge_out, "where sweep.csv goes (default: the first folder)");
+  mg->add_flag("--no-plots", merge_no_plots, "do not plot the metrics");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -151,6 +182,20 @@ int main(int argc, char** argv) {
   }
   try {
     if (*chk) return check(check_scenario, check_sets);
+    if (*sw) {
+      for (const std::string& g : sweep_grid) sweep.grid.push_back(visforce::emu::parse_sweep_axis(g));
+      std::tie(sweep.seed_from, sweep.seed_to) = visforce::emu::parse_seed_range(sweep_seeds);
+      sweep.plots = !sweep_no_plots;
+      sweep.progress = !quiet;
+      if (!emit_jobs.empty()) {
+        visforce::emu::emit_sweep_jobs(sweep, emit_jobs);
+        return 0;
+      }
+      return visforce::emu::run_sweep(sweep) == 0 ? 0 : 1;
+    }
+    if (*mg) {
+      return visforce::emu::merge_sweeps(merge_dirs, merge_out.empty() ? merge_dirs.front() : merge_out, !merge_no_plots) == 0 ? 0 : 1;
+    }
     std::vector<std::string> overrides;
     for (const std::string& f : faults) {
       const std::vector<std::string> o = visforce::emu::fault_overrides(f);
