@@ -18,6 +18,7 @@ visforce_host_library(visforce_emu_runner
     skill_settings.cpp
     run.cpp
     sweep.cpp
+    process_pool.cpp
   INCLUDES ${PROJECT_SOURCE_DIR}/host_emu
   DEPENDS visforce_partitions visforce_skills visforce_emu_plant visforce_emu_outlines visforce_emu_camera visforce_emu_ft_noise
           visforce_emu_schunk_node visforce_emu_faults visforce_hal_posix visforce_emu_pil visforce_pgm tomlplusplus::tomlplusplus

@@ -1,18 +1,10 @@
 #include "runner/sweep.hpp"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -20,12 +12,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hal/posix/cpu_affinity.hpp"
 #include "runner/firmware_setup.hpp"
+#include "runner/process_pool.hpp"
 #include "runner/scenario.hpp"
 #include "runner/world.hpp"
-
-extern char** environ;
 
 #ifndef VISFORCE_SCRIPTS_DIR
 #define VISFORCE_SCRIPTS_DIR "tools/scripts"
@@ -57,13 +47,6 @@ std::string slug(const std::string& s) {
   std::string o;
   for (char c : s) o += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_') ? c : '_';
   return o.empty() ? "_" : o;
-}
-
-std::string self_executable() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("sweep: cannot find this executable (/proc/self/exe): " + ec.message());
-  return p.string();
 }
 
 // The columns of sweep.csv after the grid values and the seed, from a run's summary.json.
@@ -211,26 +194,6 @@ void plot(const std::string& dir) {
   if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "visforce-emu: the sweep plots failed (see %s/plot.log)\n", dir.c_str());
 }
 
-pid_t spawn_run(const SweepRun& r, const std::string& log_path) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  std::vector<char*> argv;
-  for (const std::string& a : r.argv) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int err = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (err != 0) throw std::runtime_error("sweep: cannot start " + r.argv[0] + ": " + std::strerror(err));
-  return pid;
-}
-
-int cpu_count() {
-  const auto cpus = hal::posix::allowed_cpus();
-  return cpus.empty() ? 1 : static_cast<int>(cpus.size());
-}
-
 }  // namespace
 
 std::string shell_quote(const std::string& arg) {
@@ -368,38 +331,23 @@ int run_sweep(const SweepSpec& spec) {
   const std::vector<SweepRun> runs = plan_sweep(spec);
   fs::create_directories(fs::path(spec.out_dir) / "runs");
   write_text(spec.out_dir + "/sweep_plan.json", plan_json(spec, runs).dump(2) + "\n");
-  const int jobs = std::max(1, spec.jobs > 0 ? spec.jobs : cpu_count());
+  const int jobs = spec.jobs > 0 ? spec.jobs : usable_cpus();
   const auto t0 = std::chrono::steady_clock::now();
-  std::map<pid_t, std::size_t> running;
-  std::size_t next = 0, done = 0, failed_to_run = 0;
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  while (done < runs.size()) {
-    while (running.size() < static_cast<std::size_t>(jobs) && next < runs.size()) {
-      const SweepRun& r = runs[next];
-      fs::remove_all(fs::path(spec.out_dir) / r.dir);
-      running[spawn_run(r, (fs::path(spec.out_dir) / r.dir).string() + ".log")] = next;
-      ++next;
-    }
-    int st = 0;
-    const pid_t pid = ::waitpid(-1, &st, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error(std::string("sweep: waitpid: ") + std::strerror(errno));
-    }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const SweepRun& r = runs[it->second];
-    running.erase(it);
+  std::vector<ProcessJob> procs;
+  for (const SweepRun& r : runs) {
+    fs::remove_all(fs::path(spec.out_dir) / r.dir);
+    procs.push_back({r.argv, (fs::path(spec.out_dir) / r.dir).string() + ".log"});
+  }
+  std::size_t done = 0, failed_to_run = 0;
+  run_processes(procs, jobs, [&](std::size_t i, int code) {
     ++done;
-    const int code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
     if (code != 0) {
       ++failed_to_run;
-      std::fprintf(stderr, "visforce-emu sweep: %s exited with %d (see %s.log)\n", r.dir.c_str(), code, r.dir.c_str());
+      std::fprintf(stderr, "visforce-emu sweep: %s exited with %d (see %s.log)\n", runs[i].dir.c_str(), code, runs[i].dir.c_str());
     }
-    if (spec.progress) {
-      std::fprintf(stderr, "[sweep] %zu/%zu done, %zu running, %.0f s\n", done, runs.size(), running.size(), elapsed());
-    }
-  }
+    if (spec.progress) std::fprintf(stderr, "[sweep] %zu/%zu done, %.0f s\n", done, runs.size(), elapsed());
+  });
   const int missing = merge_sweeps({spec.out_dir}, spec.out_dir, spec.plots);
   std::printf("%zu runs in %.1f s on %d jobs; %s/sweep.csv\n", runs.size(), elapsed(), jobs, spec.out_dir.c_str());
   return std::max(missing, static_cast<int>(failed_to_run));
