@@ -286,6 +286,7 @@ void ControlPartition::supervise(TimeUs now, const safety::SafetyInputs& in) {
 void ControlPartition::enter_subtask(std::uint8_t index, TimeUs now) {
   active_ = index;
   vision_measured_us_ = now;
+  vision_exposed_us_ = now;
   spec_ = &cfg_.program->subtasks[index];
   work_spec_ = *spec_;
   entered_ = true;
@@ -343,6 +344,9 @@ safety::VisionInput ControlPartition::vision_input(TimeUs now) const {
   if (vision_measurement_required_ && in.have && now - vision_measured_us_ > in.age_us) {
     in.age_us = now - vision_measured_us_;
   }
+  // Whatever the task: a camera that gives no picture (black, white) is as old as its last
+  // exposed image.
+  if (in.have && now - vision_exposed_us_ > in.age_us) in.age_us = now - vision_exposed_us_;
   return in;
 }
 
@@ -353,6 +357,9 @@ void ControlPartition::fill_vision_inputs(TimeUs now) {
   if (vision_info_.status != rt::ReadStatus::no_data && v.subtask == active_ && v.status == VisionStatus::ok &&
       v.exposure_us > vision_measured_us_) {
     vision_measured_us_ = v.exposure_us;
+  }
+  if (vision_info_.status != rt::ReadStatus::no_data && v.status != VisionStatus::unexposed && v.exposure_us > vision_exposed_us_) {
+    vision_exposed_us_ = v.exposure_us;
   }
   vision_use_ = supervisor_.judge_vision(vision_input(now));
   const bool fresh = vision_use_ == safety::VisionUse::use || vision_use_ == safety::VisionUse::not_required;

@@ -189,6 +189,7 @@ class ControlPartition {
   /// contour) is no fresher than that for the vision policy.
   TimeUs vision_measured_us_ = 0;
   bool vision_measurement_required_ = false;
+  TimeUs vision_exposed_us_ = 0;  ///< exposure of the newest result from an exposed image
   robot::JointVelocityCommand joint_cmd_{};
   JointVec qd_cmd_ = JointVec::Zero();
 

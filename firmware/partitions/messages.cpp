@@ -107,6 +107,7 @@ const char* to_string(VisionStatus s) {
     case VisionStatus::bad_geometry: return "bad_geometry";
     case VisionStatus::skill_failed: return "skill_failed";
     case VisionStatus::idle: return "idle";
+    case VisionStatus::unexposed: return "unexposed";
   }
   return "unknown_vision_status";
 }

@@ -95,6 +95,7 @@ enum class VisionStatus : std::uint8_t {
   bad_geometry,    ///< the contour chain rejected its inputs (depth, stiffness)
   skill_failed,    ///< the skill's vision hook reported a failure
   idle,            ///< VisionMode::none
+  unexposed,       ///< a black or white image (vision/exposure_check.hpp): nothing measured
 };
 const char* to_string(VisionStatus s);
 

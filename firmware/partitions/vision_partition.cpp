@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "partitions/contour_features.hpp"
+#include "vision/exposure_check.hpp"
 
 namespace visforce::partitions {
 
@@ -146,8 +147,14 @@ void VisionPartition::run_cycle(TimeUs now) {
   r.mode = mode;
   r.status = mode == VisionMode::none ? VisionStatus::idle : VisionStatus::ok;
   if (mode != VisionMode::none && !ctx.pose_valid) r.status = VisionStatus::no_pose;
+  // A black or white image measures nothing, not even that a feature is absent (a search
+  // would wait on it for ever, an approach would read it as free space).
+  const bool exposed = mode == VisionMode::none || vision::check_exposure(ctx.image).exposed;
+  if (!exposed) r.status = VisionStatus::unexposed;
 
-  if (mode == VisionMode::contour) {
+  if (!exposed) {
+    // published as it is: no features, no skill payload
+  } else if (mode == VisionMode::contour) {
     process_contour(ctx, r);
   } else if (mode == VisionMode::skill) {
     if (ctx.entered && hooks->vision_enter != nullptr) hooks->vision_enter(hooks->vision_state, ctx);

@@ -3,10 +3,12 @@
 namespace visforce::skills {
 
 // (4.1)
-GuardedApproachOutput guarded_approach(const GuardedApproachConfig& cfg, double F_m, bool visible, double distance_mm) {
+GuardedApproachOutput guarded_approach(const GuardedApproachConfig& cfg, double F_m, ApproachView view, double distance_mm) {
   GuardedApproachOutput out;
   out.v_force = cfg.K_f * cfg.k_inv * (F_m - cfg.F_d);
-  if (!visible) {
+  if (view == ApproachView::no_measurement) {
+    // nothing from vision: the force part alone
+  } else if (view == ApproachView::clear) {
     out.v_vision = cfg.v_vs_max;
     out.capped = true;
   } else if (distance_mm > 0.0) {

@@ -2,9 +2,12 @@
 // Guarded approach with shared force + vision control on one axial direction (§8.3, type a1 of
 // Fig. 4.3): v = v^f + v^vs with v^f = K^f·k_inv·(F^m − F^d) (Table 3.1) and v^vs = K^vs·d^m,
 // d^m the probe-to-object distance the camera sees along the approach direction. While the
-// object is not visible the vision part is held at its cap (about 60 mm/s in §8.3); it never
-// exceeds the cap and stops (0) once the camera sees zero distance, leaving the force part to
-// build the contact up to F^d.
+// camera sees the probe and no object beyond it, the vision part is held at its cap (about
+// 60 mm/s in §8.3); it never exceeds the cap and stops (0) once the camera sees zero distance,
+// leaving the force part to build the contact up to F^d. Without a usable view (stale vision,
+// or an unexposed image: a blinded or covered camera, vision/exposure_check.hpp) the vision
+// part is 0 and the force part alone approaches, at the force-only approach's 9 mm/s: a camera
+// that cannot see must not read as "the object is far".
 //
 // Sign: the direction's positive axis points towards the object, so the contact force on the
 // robot is negative along it and F^d < 0 (−30 N): with F^m = 0, v^f = K·k_inv·30 = 9 mm/s.
@@ -26,7 +29,14 @@ struct GuardedApproachOutput {
   bool capped = false;    ///< the vision part is at its cap (not visible, or far)
 };
 
-/// One cycle of the shared law. `visible` false: the object is not in view. (4.1)
-GuardedApproachOutput guarded_approach(const GuardedApproachConfig& cfg, double F_m, bool visible, double distance_mm);
+/// What the camera tells the approach.
+enum class ApproachView {
+  no_measurement,  ///< no usable vision result: vision contributes nothing
+  clear,           ///< no object beyond the probe in view: the vision part at its cap
+  object,          ///< the object seen at `distance_mm` beyond the probe
+};
+
+/// One cycle of the shared law. (4.1)
+GuardedApproachOutput guarded_approach(const GuardedApproachConfig& cfg, double F_m, ApproachView view, double distance_mm);
 
 }  // namespace visforce::skills

@@ -731,7 +731,10 @@ void guarded_control_finish(void*, const ControlContext& ctx, const tff::Control
     // The distance still to go: the programmed feature set-point is the frame relative to the
     // object where the vision part stops (f^d − f^m with f^m = −distance).
     const double to_go = g.distance_mm + d.vision.setpoint;
-    const GuardedApproachOutput o = guarded_approach(cfg, ctx.W_tf(i), have && g.visible, to_go);  // (4.1)
+    // No usable result (stale, or an unexposed image, which carries no payload): no
+    // measurement, not free space.
+    const ApproachView view = !have ? ApproachView::no_measurement : g.visible ? ApproachView::object : ApproachView::clear;
+    const GuardedApproachOutput o = guarded_approach(cfg, ctx.W_tf(i), view, to_go);  // (4.1)
     out.V_tf_add(i) = o.v_vision - controller.dir[i].vision_term;
     if (o.capped) out.add_event(kEventVisionCapped, 1.0);
   }

@@ -6,6 +6,7 @@ visforce_firmware_module(visforce_vision
     contour_scanner.cpp
     corner_detector.cpp
     curvature.cpp
+    exposure_check.cpp
     isef.cpp
     relative_area.cpp
   DEPENDS visforce_core)

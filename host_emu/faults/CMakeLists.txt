@@ -5,6 +5,7 @@ find_package(nlohmann_json REQUIRED)
 visforce_host_library(visforce_emu_faults
   SOURCES
     fault_spec.cpp
+    fault_consequences.cpp
     can_faults.cpp
     ft_faults.cpp
     camera_faults.cpp

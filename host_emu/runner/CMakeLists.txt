@@ -19,11 +19,15 @@ visforce_host_library(visforce_emu_runner
     run.cpp
     sweep.cpp
     process_pool.cpp
+    fault_schedule.cpp
+    run_invariants.cpp
+    campaign.cpp
   INCLUDES ${PROJECT_SOURCE_DIR}/host_emu
   DEPENDS visforce_partitions visforce_skills visforce_emu_plant visforce_emu_outlines visforce_emu_camera visforce_emu_ft_noise
           visforce_emu_schunk_node visforce_emu_faults visforce_hal_posix visforce_emu_pil visforce_pgm tomlplusplus::tomlplusplus
           nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(visforce_emu_runner PRIVATE VISFORCE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/tools/scripts")
+target_compile_definitions(visforce_emu_runner PRIVATE VISFORCE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/tools/scripts"
+                                                   VISFORCE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/host_emu/scenarios")
 
 visforce_host_executable(visforce-emu
   SOURCES main.cpp

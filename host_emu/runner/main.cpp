@@ -7,12 +7,14 @@
 //   visforce-emu sweep SCENARIO.toml --grid KEY=V1,V2,... [--grid ...] --seeds A-B --out DIR [-j N]
 //                      [--set key=value ...] [--emit-jobs FILE] [--no-plots]
 //   visforce-emu sweep-merge DIR... [--out DIR] [--no-plots]
+//   visforce-emu campaign --runs N --seed S --out DIR [-j N] [--scenarios GLOB] [--keep-all]
 //
 // Exit status: 0 when the run finished and wrote its outputs (whatever the task's outcome,
 // which summary.json and the last line report), 2 for a usage or scenario error, 1 otherwise;
 // 130 (SIGINT) or 143 (SIGTERM) for an interrupted run, which still flushes its logs and writes
 // its summary (outcome "interrupted"). A second signal ends the process at once. sweep and
 // sweep-merge: 0 when every run left a summary, 1 otherwise, 2 for a usage or scenario error.
+// campaign: 0 when every run kept every invariant, 1 otherwise, 2 for a usage or scenario error.
 
 #include <signal.h>
 
@@ -28,6 +30,7 @@
 #include <CLI/CLI.hpp>
 
 #include "faults/fault_spec.hpp"
+#include "runner/campaign.hpp"
 #include "runner/firmware_setup.hpp"
 #include "runner/run.hpp"
 #include "runner/scenario.hpp"
@@ -175,6 +178,19 @@ int main(int argc, char** argv) {
   mg->add_option("--out", merge_out, "where sweep.csv goes (default: the first folder)");
   mg->add_flag("--no-plots", merge_no_plots, "do not plot the metrics");
 
+  visforce::emu::CampaignSpec campaign;
+  CLI::App* cp = app.add_subcommand("campaign", "seeded random fault campaign: scenarios, seeds and one to three faults per run, "
+                                                "judged on invariants of the logs (docs/safety.md, Fault campaign)");
+  cp->add_option("--runs", campaign.runs, "number of runs")->required()->check(CLI::Range(1, 10'000'000));
+  cp->add_option("--seed", campaign.seed, "campaign seed (the same seed gives the same runs)")->required();
+  cp->add_option("--out", campaign.out_dir, "output directory (created)")->required();
+  cp->add_option("-j,--jobs", campaign.jobs, "runs at a time (default: the number of CPUs)")->check(CLI::Range(1, 4096));
+  cp->add_option("--scenarios", campaign.scenarios, "glob(s) on host_emu/scenarios file names, comma-separated (default: all)");
+  cp->add_option("--timeout", campaign.timeout_s, "wall seconds per run before it counts as a hang (default 300)")
+      ->check(CLI::PositiveNumber);
+  cp->add_flag("--keep-all", campaign.keep_all, "keep the outputs of the runs that kept every invariant too");
+  cp->add_flag("--quiet", quiet, "no progress lines");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -192,6 +208,10 @@ int main(int argc, char** argv) {
         return 0;
       }
       return visforce::emu::run_sweep(sweep) == 0 ? 0 : 1;
+    }
+    if (*cp) {
+      campaign.progress = !quiet;
+      return visforce::emu::run_campaign(campaign) == 0 ? 0 : 1;
     }
     if (*mg) {
       return visforce::emu::merge_sweeps(merge_dirs, merge_out.empty() ? merge_dirs.front() : merge_out, !merge_no_plots) == 0 ? 0 : 1;

@@ -1,16 +1,19 @@
 #include "runner/process_pool.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
+#include <thread>
 
 #include "hal/posix/cpu_affinity.hpp"
 
@@ -37,26 +40,45 @@ pid_t spawn(const ProcessJob& job) {
 }  // namespace
 
 void run_processes(const std::vector<ProcessJob>& jobs, int parallel,
-                   const std::function<void(std::size_t, int)>& on_done) {
+                   const std::function<void(std::size_t, int)>& on_done, double timeout_s) {
+  using Clock = std::chrono::steady_clock;
+  struct Running {
+    std::size_t index;
+    Clock::time_point deadline;
+    bool killed = false;
+  };
   const std::size_t limit = static_cast<std::size_t>(std::max(1, parallel));
-  std::map<pid_t, std::size_t> running;
+  std::map<pid_t, Running> running;
   std::size_t next = 0;
   while (next < jobs.size() || !running.empty()) {
     while (running.size() < limit && next < jobs.size()) {
-      running[spawn(jobs[next])] = next;
+      const auto deadline = timeout_s > 0.0 ? Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s))
+                                            : Clock::time_point::max();
+      running[spawn(jobs[next])] = Running{next, deadline};
       ++next;
     }
     int st = 0;
-    const pid_t pid = ::waitpid(-1, &st, 0);
+    const pid_t pid = ::waitpid(-1, &st, timeout_s > 0.0 ? WNOHANG : 0);
     if (pid < 0) {
       if (errno == EINTR) continue;
       throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
     }
+    if (pid == 0) {  // none ended: kill the ones past their time, look again shortly
+      const auto now = Clock::now();
+      for (auto& [p, r] : running) {
+        if (!r.killed && now > r.deadline) {
+          ::kill(p, SIGKILL);
+          r.killed = true;
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      continue;
+    }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
-    const std::size_t index = it->second;
+    const Running r = it->second;
     running.erase(it);
-    on_done(index, WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st));
+    on_done(r.index, r.killed ? kTimedOut : WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st));
   }
 }
 

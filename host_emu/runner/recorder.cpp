@@ -306,7 +306,9 @@ void Recorder::on_world(const WorldRecord& w) {
   sep(l), num(l, w.tangential_force, 3);
   sep(l), num(l, w.lateral ? 1 : 0);
   sep(l), num(l, w.vertical ? 1 : 0);
-  sep(l), num(l, w.path_error_mm, 3);
+  // Empty without a contour to be off (the door): not applicable, unlike a NaN, which is a fault.
+  sep(l);
+  if (std::isfinite(w.path_error_mm)) num(l, w.path_error_mm, 3);
   sep(l), num(l, w.contact_s, 2);
   sep(l), num(l, w.kappa_path, 6);
   sep(l), num(l, w.powered ? 1 : 0);

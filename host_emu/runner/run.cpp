@@ -707,6 +707,14 @@ class Emulation {
     j["mode"] = opt_.realtime ? "realtime" : "lockstep";
     j["outcome"] = out.outcome;
     j["reason"] = out.reason;
+    // The stop as a name: the supervisor's trip reason, or the partition's own stop reason
+    // (force_sensor_failed, drives_tripped, ... before the program ran); null when it completed.
+    if (out.outcome == "safe_stop" || out.outcome == "error") {
+      const StopReason r = control_->reason();
+      j["stop_reason"] = r == StopReason::safety_trip ? safety::to_string(control_->trip().reason) : partitions::to_string(r);
+    } else {
+      j["stop_reason"] = nullptr;
+    }
     j["main_subtask"] = setup_.main_title;
     j["last_subtask"] = std::string(setup_.program->subtasks[last.subtask].title.c_str());
     j["sim_time_s"] = sim_s;

@@ -11,23 +11,37 @@ namespace {
 TEST(GuardedApproach, BookNumbers) {  // §8.3
   const GuardedApproachConfig cfg;
   // Free space, object not visible: 9 mm/s of force control plus the capped vision part.
-  auto o = guarded_approach(cfg, 0.0, false, 0.0);
+  auto o = guarded_approach(cfg, 0.0, ApproachView::clear, 0.0);
   EXPECT_NEAR(o.v_force, 9.0, 1e-12);
   EXPECT_DOUBLE_EQ(o.v_vision, 60.0);
   EXPECT_TRUE(o.capped);
   // Visible, 10 mm away: K_vs·d.
-  o = guarded_approach(cfg, 0.0, true, 10.0);
+  o = guarded_approach(cfg, 0.0, ApproachView::object, 10.0);
   EXPECT_DOUBLE_EQ(o.v_vision, 30.0);
   EXPECT_FALSE(o.capped);
   // Far: capped.
-  EXPECT_DOUBLE_EQ(guarded_approach(cfg, 0.0, true, 100.0).v_vision, 60.0);
+  EXPECT_DOUBLE_EQ(guarded_approach(cfg, 0.0, ApproachView::object, 100.0).v_vision, 60.0);
   // Zero distance seen: vision stops, force builds the contact; at F = F_d nothing moves.
-  o = guarded_approach(cfg, -10.0, true, 0.0);
+  o = guarded_approach(cfg, -10.0, ApproachView::object, 0.0);
   EXPECT_DOUBLE_EQ(o.v_vision, 0.0);
   EXPECT_NEAR(o.v_force, 4.0 * 0.075 * 20.0, 1e-12);
-  EXPECT_NEAR(guarded_approach(cfg, -30.0, true, -1.0).v, 0.0, 1e-12);
+  EXPECT_NEAR(guarded_approach(cfg, -30.0, ApproachView::object, -1.0).v, 0.0, 1e-12);
   // Too much force: back off.
-  EXPECT_LT(guarded_approach(cfg, -40.0, true, -1.0).v, 0.0);
+  EXPECT_LT(guarded_approach(cfg, -40.0, ApproachView::object, -1.0).v, 0.0);
+}
+
+TEST(GuardedApproach, WithoutAUsableViewOnlyTheForcePartApproaches) {
+  // A stale vision result, or none from an unexposed (black, white) image, is no measurement,
+  // not "the object is far": the approach goes on at the force-only 9 mm/s (found by the fault
+  // campaign: a black image read as free space drove the probe into the block at 60 mm/s, hard
+  // enough to trip sensor_overload).
+  const GuardedApproachConfig cfg;
+  const GuardedApproachOutput o = guarded_approach(cfg, 0.0, ApproachView::no_measurement, 0.0);
+  EXPECT_DOUBLE_EQ(o.v_vision, 0.0);
+  EXPECT_NEAR(o.v, 9.0, 1e-12);
+  EXPECT_FALSE(o.capped);
+  // In contact it still regulates the force.
+  EXPECT_NEAR(guarded_approach(cfg, -30.0, ApproachView::no_measurement, 0.0).v, 0.0, 1e-12);
 }
 
 TEST(EdgeFeatures, FrameRelativeToTheEdge) {

@@ -8,4 +8,5 @@ visforce_unit_test(unit_vision
     test_image.cpp
     test_isef.cpp
     test_relative_area.cpp
+    test_exposure_check.cpp
   DEPENDS visforce_vision)
