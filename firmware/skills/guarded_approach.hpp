@@ -2,8 +2,8 @@
 // Guarded approach with shared force + vision control on one axial direction (§8.3, type a1 of
 // Fig. 4.3): v = v^f + v^vs with v^f = K^f·k_inv·(F^m − F^d) (Table 3.1) and v^vs = K^vs·d^m,
 // d^m the probe-to-object distance the camera sees along the approach direction. While the
-// camera sees the probe and no object beyond it, the vision part is held at its cap (about
-// 60 mm/s in §8.3); it never exceeds the cap and stops (0) once the camera sees zero distance,
+// camera sees no object beyond the probe, the vision part is held at its cap (about 60 mm/s
+// in §8.3); it never exceeds the cap and stops (0) once the camera sees zero distance,
 // leaving the force part to build the contact up to F^d. Without a usable view (stale vision,
 // or an unexposed image: a blinded or covered camera, vision/exposure_check.hpp) the vision
 // part is 0 and the force part alone approaches, at the force-only approach's 9 mm/s: a camera

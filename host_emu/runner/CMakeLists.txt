@@ -19,6 +19,7 @@ visforce_host_library(visforce_emu_runner
     run.cpp
     sweep.cpp
     process_pool.cpp
+    whole_file.cpp
     fault_schedule.cpp
     run_invariants.cpp
     campaign.cpp

@@ -18,7 +18,8 @@
 #include "runner/process_pool.hpp"
 #include "runner/run_invariants.hpp"
 #include "runner/scenario.hpp"
-#include "runner/sweep.hpp"
+#include "runner/split.hpp"
+#include "runner/whole_file.hpp"
 
 #ifndef VISFORCE_SCENARIOS_DIR
 #define VISFORCE_SCENARIOS_DIR "host_emu/scenarios"
@@ -30,38 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-std::vector<std::string> split_commas(const std::string& s) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : s) {
-    if (c == ',') {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  if (!cur.empty()) out.push_back(cur);
-  return out;
-}
-
-std::string command_line(const std::vector<std::string>& argv) {
-  std::string s;
-  for (const std::string& a : argv) s += (s.empty() ? "" : " ") + shell_quote(a);
-  return s;
-}
-
-void write_json(const std::string& path, const Json& j) {
-  const std::string tmp = path + ".part";
-  {
-    std::ofstream o(tmp);
-    o << j.dump(2) << "\n";
-    o.flush();
-    if (!o) throw std::runtime_error("cannot write " + path);
-  }
-  fs::rename(tmp, path);
-}
-
 // Per run: a generator of its own, so that run i is the same whatever N and -j are.
 Xoshiro256 run_rng(std::uint64_t seed, std::size_t index) {
   return Xoshiro256(seed * 0x9E3779B97F4A7C15ull + 0xD1B54A32D192ED03ull * (static_cast<std::uint64_t>(index) + 1));
@@ -71,7 +40,8 @@ Xoshiro256 run_rng(std::uint64_t seed, std::size_t index) {
 
 std::vector<std::string> campaign_scenarios(const CampaignSpec& spec) {
   const std::string dir = spec.scenarios_dir.empty() ? std::string(VISFORCE_SCENARIOS_DIR) : spec.scenarios_dir;
-  const std::vector<std::string> globs = split_commas(spec.scenarios);
+  std::vector<std::string> globs = split(spec.scenarios, ',');
+  globs.erase(std::remove(globs.begin(), globs.end(), std::string()), globs.end());
   std::vector<std::string> out;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
@@ -224,7 +194,7 @@ int run_campaign(const CampaignSpec& spec) {
                   {"scenarios", scen},
                   {"jobs", jobs},
                   {"wall_time_s", elapsed()}};
-  write_json(spec.out_dir + "/campaign.json", j);
+  write_whole_file(spec.out_dir + "/campaign.json", j.dump(2) + "\n");
 
   std::printf("campaign seed %llu: %zu runs on %zu scenarios in %.0f s (%d jobs)\n", static_cast<unsigned long long>(spec.seed),
               plan.size(), scenarios.size(), elapsed(), jobs);

@@ -94,4 +94,20 @@ std::string self_executable() {
   return p.string();
 }
 
+std::string shell_quote(const std::string& arg) {
+  if (!arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+@%") ==
+                          std::string::npos) {
+    return arg;
+  }
+  std::string o = "'";
+  for (char c : arg) o += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return o + "'";
+}
+
+std::string command_line(const std::vector<std::string>& argv) {
+  std::string s;
+  for (const std::string& a : argv) s += (s.empty() ? "" : " ") + shell_quote(a);
+  return s;
+}
+
 }  // namespace visforce::emu

@@ -28,4 +28,9 @@ int usable_cpus();
 /// This executable's path (/proc/self/exe).
 std::string self_executable();
 
+/// Quotes an argument for a POSIX shell when it needs it.
+std::string shell_quote(const std::string& arg);
+/// The arguments as one shell command line (each quoted as needed).
+std::string command_line(const std::vector<std::string>& argv);
+
 }  // namespace visforce::emu

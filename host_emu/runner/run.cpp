@@ -27,6 +27,7 @@
 #include "runner/recorder.hpp"
 #include "runner/skill_settings.hpp"
 #include "runner/start_pose.hpp"
+#include "runner/whole_file.hpp"
 #include "runner/world.hpp"
 #include "core/units.hpp"
 #include "safety/supervisor.hpp"
@@ -516,14 +517,7 @@ class Emulation {
 
   // Written under a temporary name and renamed: a reader sees the old file or the whole new one.
   static void write_json(const std::string& path, const nlohmann::ordered_json& j) {
-    const std::string tmp = path + ".part";
-    {
-      std::ofstream o(tmp);
-      o << j.dump(2) << "\n";
-      o.flush();
-      if (!o) throw std::runtime_error("cannot write " + path);
-    }
-    std::filesystem::rename(tmp, path);
+    write_whole_file(path, j.dump(2) + "\n");
   }
 
   bool interrupted() {

@@ -12,6 +12,7 @@
 
 #include "faults/fault_consequences.hpp"
 #include "runner/process_pool.hpp"
+#include "runner/split.hpp"
 
 namespace visforce::emu {
 namespace {
@@ -25,28 +26,13 @@ struct Csv {
   }
 };
 
-std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
 bool read_csv(const std::string& path, Csv& csv) {
   std::ifstream f(path);
   if (!f) return false;
   std::string line;
   if (!std::getline(f, line)) return true;
-  csv.header = fields(line);
-  while (std::getline(f, line)) csv.rows.push_back(fields(line));
+  csv.header = split(line, ',');
+  while (std::getline(f, line)) csv.rows.push_back(split(line, ','));
   return true;
 }
 

@@ -15,6 +15,8 @@
 #include "runner/firmware_setup.hpp"
 #include "runner/process_pool.hpp"
 #include "runner/scenario.hpp"
+#include "runner/split.hpp"
+#include "runner/whole_file.hpp"
 #include "runner/world.hpp"
 
 #ifndef VISFORCE_SCRIPTS_DIR
@@ -26,21 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : s) {
-    if (c == sep) {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
 
 // A folder name from a value: letters, digits, '.', '-', '_'; anything else becomes '_'.
 std::string slug(const std::string& s) {
@@ -81,17 +68,6 @@ std::string number_text(const Json& v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.6g", v.get<double>());
   return b;
-}
-
-void write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".part";
-  {
-    std::ofstream o(tmp);
-    o << text;
-    o.flush();
-    if (!o) throw std::runtime_error("cannot write " + path);
-  }
-  fs::rename(tmp, path);
 }
 
 Json plan_json(const SweepSpec& spec, const std::vector<SweepRun>& runs) {
@@ -156,7 +132,7 @@ void write_csv(const std::string& path, const std::vector<std::string>& keys, co
     for (const std::string& m : r.metrics) t += "," + m;
     t += "," + csv_field(r.dir) + "\n";
   }
-  write_text(path, t);
+  write_whole_file(path, t);
 }
 
 // The final table: one line per grid combination, over its seeds.
@@ -195,16 +171,6 @@ void plot(const std::string& dir) {
 }
 
 }  // namespace
-
-std::string shell_quote(const std::string& arg) {
-  if (!arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+@%") ==
-                          std::string::npos) {
-    return arg;
-  }
-  std::string o = "'";
-  for (char c : arg) o += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
-}
 
 SweepAxis parse_sweep_axis(const std::string& text) {
   const auto eq = text.find('=');
@@ -314,14 +280,12 @@ std::vector<SweepRun> plan_sweep(const SweepSpec& spec) {
 void emit_sweep_jobs(const SweepSpec& spec, const std::string& jobs_file) {
   const std::vector<SweepRun> runs = plan_sweep(spec);
   fs::create_directories(spec.out_dir);
-  write_text(spec.out_dir + "/sweep_plan.json", plan_json(spec, runs).dump(2) + "\n");
+  write_whole_file(spec.out_dir + "/sweep_plan.json", plan_json(spec, runs).dump(2) + "\n");
   std::string t;
   for (const SweepRun& r : runs) {
-    std::string line;
-    for (const std::string& a : r.argv) line += (line.empty() ? "" : " ") + shell_quote(a);
-    t += line + " > " + shell_quote((fs::path(spec.out_dir) / r.dir).string() + ".log") + " 2>&1\n";
+    t += command_line(r.argv) + " > " + shell_quote((fs::path(spec.out_dir) / r.dir).string() + ".log") + " 2>&1\n";
   }
-  write_text(jobs_file, t);
+  write_whole_file(jobs_file, t);
   fs::create_directories(fs::path(spec.out_dir) / "runs");
   std::printf("%zu runs planned: commands in %s, plan in %s/sweep_plan.json; merge with visforce-emu sweep-merge %s\n",
               runs.size(), jobs_file.c_str(), spec.out_dir.c_str(), spec.out_dir.c_str());
@@ -330,7 +294,7 @@ void emit_sweep_jobs(const SweepSpec& spec, const std::string& jobs_file) {
 int run_sweep(const SweepSpec& spec) {
   const std::vector<SweepRun> runs = plan_sweep(spec);
   fs::create_directories(fs::path(spec.out_dir) / "runs");
-  write_text(spec.out_dir + "/sweep_plan.json", plan_json(spec, runs).dump(2) + "\n");
+  write_whole_file(spec.out_dir + "/sweep_plan.json", plan_json(spec, runs).dump(2) + "\n");
   const int jobs = spec.jobs > 0 ? spec.jobs : usable_cpus();
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };

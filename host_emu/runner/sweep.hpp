@@ -55,7 +55,4 @@ void emit_sweep_jobs(const SweepSpec& spec, const std::string& jobs_file);
 /// folder); returns the number of planned runs without a summary (listed on stderr).
 int merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir, bool plots);
 
-/// Quotes an argument for a POSIX shell when it needs it.
-std::string shell_quote(const std::string& arg);
-
 }  // namespace visforce::emu

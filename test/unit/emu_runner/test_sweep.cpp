@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "runner/process_pool.hpp"
 #include "runner/scenario.hpp"
 #include "runner/sweep.hpp"
 #include "runner_test_util.hpp"
