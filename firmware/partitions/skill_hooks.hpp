@@ -153,6 +153,12 @@ struct SkillHooks {
   /// per-subtask entry of the configuration still wins. May be null.
   void (*safety_limits)(const FirmwareConfig& config, const tff::SubtaskSpec& spec,
                         safety::TaskLimits& limits) = nullptr;
+  /// The skill reads "nothing found" in an image as information (free space ahead, the feature
+  /// not yet in view): an unexposed (black, white) image must not reach it. The vision
+  /// partition publishes such an image as VisionStatus::unexposed instead of calling the hook,
+  /// and vision then ages from the last exposed image. Skills that judge their images
+  /// themselves (contour and corner following: no contour is no measurement) leave it false.
+  bool needs_exposed_image = false;
 };
 
 /// A fixed table from SkillId to hooks. Entries are null until set; none and unknown are never

@@ -147,9 +147,11 @@ void VisionPartition::run_cycle(TimeUs now) {
   r.mode = mode;
   r.status = mode == VisionMode::none ? VisionStatus::idle : VisionStatus::ok;
   if (mode != VisionMode::none && !ctx.pose_valid) r.status = VisionStatus::no_pose;
-  // A black or white image measures nothing, not even that a feature is absent (a search
-  // would wait on it for ever, an approach would read it as free space).
-  const bool exposed = mode == VisionMode::none || vision::check_exposure(ctx.image).exposed;
+  // A black or white image measures nothing, not even that a feature is absent: a search
+  // (the generic contour scan, or a skill that asks) would wait on it for ever, an approach
+  // would read it as free space.
+  const bool judge_exposure = mode == VisionMode::contour || (mode == VisionMode::skill && hooks->needs_exposed_image);
+  const bool exposed = !judge_exposure || vision::check_exposure(ctx.image).exposed;
   if (!exposed) r.status = VisionStatus::unexposed;
 
   if (!exposed) {

@@ -589,7 +589,7 @@ void positioning_control_finish(void* s, const ControlContext& ctx, const tff::C
 
 const SkillHooks kCameraPositioning{
     "camera_positioning", &g_relation, &g_positioning_vision, nullptr, nullptr, positioning_control_finish,
-    nullptr, positioning_vision_process, skill_event_name};
+    nullptr, positioning_vision_process, skill_event_name, nullptr, /*needs_exposed_image=*/true};
 
 // ---------------- 3D alignment (chapter 5) ----------------
 
@@ -664,7 +664,7 @@ void alignment_control_finish(void* s, const ControlContext& ctx, const tff::Con
 
 const SkillHooks kAlignment{
     "alignment", &g_alignment_control, &g_alignment_vision, alignment_control_enter, nullptr, alignment_control_finish,
-    alignment_vision_enter, alignment_vision_process, skill_event_name};
+    alignment_vision_enter, alignment_vision_process, skill_event_name, nullptr, /*needs_exposed_image=*/true};
 
 // ---------------- guarded approach (§8.3) ----------------
 
@@ -742,7 +742,7 @@ void guarded_control_finish(void*, const ControlContext& ctx, const tff::Control
 
 const SkillHooks kGuardedApproach{
     "guarded_approach", nullptr, nullptr, nullptr, nullptr, guarded_control_finish,
-    nullptr, guarded_vision_process, skill_event_name};
+    nullptr, guarded_vision_process, skill_event_name, nullptr, /*needs_exposed_image=*/true};
 
 // ---------------- edge following (§8.4, TASK 5b) ----------------
 

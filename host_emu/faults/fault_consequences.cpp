@@ -17,9 +17,13 @@ const std::vector<std::string>& stop_reasons_for(const std::string& kind) {
   // in it: what vision measures in it can command any motion, and the supervisor's motion and
   // force limits are what stop it. A glitching encoder is a measured joint speed or position
   // out of range, or the drive layer's own check (drives_tripped, before the program runs). An
-  // overloaded stage is timing_overrun, or the sample, watchdog or vision result it starves.
+  // overloaded stage is timing_overrun, or the sample, watchdog or vision result it starves
+  // (rare vision results, as rare frames, may also lose the contour).
   static const std::vector<std::string> vision = {"vision_stale", "subtask_timeout"};
-  static const std::vector<std::string> force_loop = {"contact_lost", "contact_force", "contact_torque", "sensor_overload"};
+  // The force loop follows an undetectable drift: the robot moves until a force or motion
+  // limit stops it.
+  static const std::vector<std::string> drift = {"contact_lost", "contact_force", "contact_torque", "sensor_overload",
+                                                 "joint_position", "joint_velocity", "task_speed_linear"};
   static const std::map<std::string, std::vector<std::string>> table = {
       {"can_drop", {"ft_sample_stale", "force_sensor_failed"}},
       {"can_burst", {"ft_sample_stale", "force_sensor_failed"}},
@@ -29,14 +33,15 @@ const std::vector<std::string>& stop_reasons_for(const std::string& kind) {
       {"can_busoff", {"can_bus_off", "ft_sample_stale", "force_sensor_failed"}},
       {"ft_saturate", {"ft_sensor_fault", "sensor_overload", "contact_force", "contact_torque", "force_sensor_failed"}},
       {"ft_stuck", {"ft_sensor_fault", "contact_lost", "contact_force", "contact_torque", "sensor_overload", "force_sensor_failed"}},
-      {"ft_drift", force_loop},
+      {"ft_drift", drift},
       {"cam_drop", {"vision_stale", "subtask_timeout", "contact_lost"}},
       {"cam_black", vision},
       {"cam_saturated", vision},
       {"cam_occlude", {"vision_stale", "subtask_timeout", "contact_lost", "contact_force", "contact_torque", "sensor_overload",
                        "task_speed_linear", "task_speed_angular", "joint_velocity", "joint_position"}},
       {"enc_glitch", {"joint_velocity", "joint_position", "encoder_fault", "drives_tripped"}},
-      {"overload", {"timing_overrun", "ft_sample_stale", "watchdog", "force_sensor_failed", "vision_stale", "subtask_timeout"}},
+      {"overload", {"timing_overrun", "ft_sample_stale", "watchdog", "force_sensor_failed", "vision_stale", "subtask_timeout",
+                    "contact_lost"}},
   };
   static const std::vector<std::string> none;
   const auto it = table.find(kind);
