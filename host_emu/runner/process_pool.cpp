@@ -41,10 +41,10 @@ pid_t spawn(const ProcessJob& job) {
 
 void run_processes(const std::vector<ProcessJob>& jobs, int parallel,
                    const std::function<void(std::size_t, int)>& on_done, double timeout_s) {
-  using Clock = std::chrono::steady_clock;
+  using SteadyClock = std::chrono::steady_clock;
   struct Running {
     std::size_t index;
-    Clock::time_point deadline;
+    SteadyClock::time_point deadline;
     bool killed = false;
   };
   const std::size_t limit = static_cast<std::size_t>(std::max(1, parallel));
@@ -52,8 +52,8 @@ void run_processes(const std::vector<ProcessJob>& jobs, int parallel,
   std::size_t next = 0;
   while (next < jobs.size() || !running.empty()) {
     while (running.size() < limit && next < jobs.size()) {
-      const auto deadline = timeout_s > 0.0 ? Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s))
-                                            : Clock::time_point::max();
+      const auto deadline = timeout_s > 0.0 ? SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(timeout_s))
+                                            : SteadyClock::time_point::max();
       running[spawn(jobs[next])] = Running{next, deadline};
       ++next;
     }
@@ -64,7 +64,7 @@ void run_processes(const std::vector<ProcessJob>& jobs, int parallel,
       throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
     }
     if (pid == 0) {  // none ended: kill the ones past their time, look again shortly
-      const auto now = Clock::now();
+      const auto now = SteadyClock::now();
       for (auto& [p, r] : running) {
         if (!r.killed && now > r.deadline) {
           ::kill(p, SIGKILL);
