@@ -23,6 +23,10 @@ bool uses_vision_features(const tff::SubtaskSpec& s) {
   for (const tff::DirectionSpec& d : s.dir) {
     if (d.type == tff::ControlType::vision || d.shared_vision) return true;
   }
+  return end_condition_reads_features(s);
+}
+
+bool end_condition_reads_features(const tff::SubtaskSpec& s) {
   return condition_reads_features(s.until) || condition_reads_features(s.abort_if);
 }
 

@@ -27,6 +27,9 @@ namespace visforce::partitions {
 /// until/abort comparison on a feature)?
 bool uses_vision_features(const tff::SubtaskSpec& s);
 
+/// Does the subtask's until or abort clause compare a vision feature?
+bool end_condition_reads_features(const tff::SubtaskSpec& s);
+
 /// Fills result.contour from a scan (valid when the scan is ok): x_p, θ, (6.10).
 void measure_contour(const vision::ContourScan& scan, const FirmwareConfig& cfg, ContourMeasurement& out);
 

@@ -240,6 +240,7 @@ safety::SafetyInputs ControlPartition::safety_inputs(TimeUs now, const Twist& V_
   in.cycle = steps_;
   in.ft = schunk_.latest(now);
   in.W_tf = W_tf_;
+  in.W_tf_unfiltered = W_tf_raw_;
   in.q = q_;
   in.qdot = qdot_;
   in.V_tf_cmd = V_tf_cmd;
@@ -312,6 +313,9 @@ void ControlPartition::set_task_limits(TimeUs now) {
   limits.vision.max_age_us = cfg_.control.controller.max_feature_age_us;
   limits.vision.required =
       ss.task.vision.required || uses_vision_features(*spec_) || (hooks_ != nullptr && hooks_->vision_process != nullptr);
+  // A program that waits on a vision feature with no timeout of its own: stop rather than wait
+  // for ever if vision stops measuring it (VisionPolicy::end_condition_blind_us).
+  limits.vision.end_condition_reads_vision = end_condition_reads_features(*spec_) && !(spec_->timeout_s > 0.0);
   if (hooks_ != nullptr && hooks_->safety_limits != nullptr) hooks_->safety_limits(cfg_, *spec_, limits);
   if (ss.subtask_set[active_]) limits = ss.subtask[active_];
   supervisor_.set_task_limits(limits, now);
@@ -338,6 +342,7 @@ safety::VisionInput ControlPartition::vision_input(TimeUs now) const {
   safety::VisionInput in;
   in.have = vision_info_.status != rt::ReadStatus::no_data;
   in.age_us = vision_info_.age;
+  in.measured_age_us = now - vision_measured_us_;
   // Where the task needs measurements (VisionPolicy::measurement_required), the age of what
   // vision last measured, not of the last message: results that keep coming without a
   // measurement (a black or saturated image, the contour out of view) age too.

@@ -40,6 +40,14 @@ struct VisionPolicy {
   /// searches, which wait for a feature to appear, and for the corner planner, which takes the
   /// corner without contour data by design.
   bool measurement_required = false;
+  /// Set by the control partition where the subtask's until or abort clause reads a vision
+  /// feature and no timeout is programmed: the program waits on something only vision can see.
+  bool end_condition_reads_vision = false;
+  /// Such a subtask trips vision_stale when vision has measured nothing for this long (0:
+  /// never): a camera that cannot see the feature any more (covered, blinded, the feature lost
+  /// in a search) must not leave the robot waiting for ever. 5 s = 125 frames at 25 Hz, 2.5× the
+  /// hold-to-stop time of stop_age_us, so a hold that recovers is not cut short.
+  TimeUs end_condition_blind_us = 5'000'000;
 };
 
 struct ContactPolicy {

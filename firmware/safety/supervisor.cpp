@@ -215,12 +215,23 @@ TripRecord SafetySupervisor::evaluate(const SafetyInputs& in, TimeUs last_contac
     }
   }
 
-  // The contact wrench against the task's limits.
+  // The contact wrench against the task's limits, filtered and unfiltered: the control loop's
+  // 2nd-order Butterworth (2.5 Hz in most scenarios) delays a rising force by its group delay
+  // √2/(2π·f_c) ≈ 90 ms, i.e. 90 N late on an impact rising at 1000 N/s; the unfiltered
+  // reading carries only the sensor noise (peaks of about 10 N, §3.4), far below the limits.
   const double f = in.W_tf.head<3>().norm();
   if (f > task_.max_force_n) return make(TripReason::contact_force, "|F_tf| N", -1, f, task_.max_force_n);
+  const double f_u = in.W_tf_unfiltered.head<3>().norm();
+  if (f_u > task_.max_force_n) {
+    return make(TripReason::contact_force, "|F_tf| N (unfiltered)", -1, f_u, task_.max_force_n);
+  }
   const double m = in.W_tf.tail<3>().norm();
   if (m > task_.max_torque_nmm) {
     return make(TripReason::contact_torque, "|M_tf| Nmm", -1, m, task_.max_torque_nmm);
+  }
+  const double m_u = in.W_tf_unfiltered.tail<3>().norm();
+  if (m_u > task_.max_torque_nmm) {
+    return make(TripReason::contact_torque, "|M_tf| Nmm (unfiltered)", -1, m_u, task_.max_torque_nmm);
   }
 
   // Joints.
@@ -274,6 +285,11 @@ TripRecord SafetySupervisor::evaluate(const SafetyInputs& in, TimeUs last_contac
       in.now_us - stale_since_us > vp.stop_age_us) {
     return make(TripReason::vision_stale, "vision stale for us", -1,
                 static_cast<double>(in.now_us - stale_since_us), static_cast<double>(vp.stop_age_us));
+  }
+  if (vp.end_condition_reads_vision && vp.end_condition_blind_us > 0 &&
+      in.vision.measured_age_us > vp.end_condition_blind_us) {
+    return make(TripReason::vision_stale, "end condition unseen for us", -1,
+                static_cast<double>(in.vision.measured_age_us), static_cast<double>(vp.end_condition_blind_us));
   }
   const ContactPolicy& cp = task_.contact;
   if (cp.required && in.now_us - last_contact_us > cp.lost_after_us) {

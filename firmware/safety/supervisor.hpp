@@ -33,6 +33,9 @@ namespace visforce::safety {
 struct VisionInput {
   bool have = false;   ///< a result exists (its features may still be invalid)
   TimeUs age_us = 0;   ///< now − exposure time of its image
+  /// now − exposure time of the last image in which vision measured its feature (this
+  /// subtask; from the subtask's start if none yet); −1: not known
+  TimeUs measured_age_us = -1;
 };
 
 /// Everything one check reads: measurements, the cycle's commands and the HAL's statuses.
@@ -41,6 +44,9 @@ struct SafetyInputs {
   std::uint64_t cycle = 0;
   hal::schunk::FtSample ft{};          ///< SchunkDriver::latest(now)
   Wrench W_tf = Wrench::Zero();        ///< processed contact wrench in tf (N, N·mm)
+  /// The same before the control loop's low-pass filter (bias and gravity compensated): the
+  /// force and torque limits judge this one too, since the filter delays a rising force.
+  Wrench W_tf_unfiltered = Wrench::Zero();
   JointVec q = JointVec::Zero();       ///< measured joint angles (rad)
   JointVec qdot = JointVec::Zero();    ///< measured joint velocities (rad/s)
   Twist V_tf_cmd = Twist::Zero();      ///< commanded task-frame twist (mm/s, rad/s)

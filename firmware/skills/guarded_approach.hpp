@@ -7,7 +7,10 @@
 // leaving the force part to build the contact up to F^d. Without a usable view (stale vision,
 // or an unexposed image: a blinded or covered camera, vision/exposure_check.hpp) the vision
 // part is 0 and the force part alone approaches, at the force-only approach's 9 mm/s: a camera
-// that cannot see must not read as "the object is far".
+// that cannot see must not read as "the object is far". Once the force shows contact (at
+// least half of F^d, same sign) the vision part is 0 too, whatever the camera says: a view
+// that reads "clear" or "still far" against a measured contact is wrong (an occluder, a
+// calibration error), and the force part alone holds F^d.
 //
 // Sign: the direction's positive axis points towards the object, so the contact force on the
 // robot is negative along it and F^d < 0 (−30 N): with F^m = 0, v^f = K·k_inv·30 = 9 mm/s.
@@ -20,6 +23,10 @@ struct GuardedApproachConfig {
   double F_d = -30.0;      ///< N (§8.3)
   double K_vs = 3.0;       ///< 1/s, §3.3: 2..5/s
   double v_vs_max = 60.0;  ///< mm/s, the cap (§8.3)
+  /// Contact is F^m/F^d at or above this: half the set-point is far above the filtered force
+  /// noise (the book's 3.5 N peak to peak before the 2.5 Hz filter, < 1 N after it) and is
+  /// reached before F^d, so vision gives way as soon as the probe pushes.
+  double contact_fraction = 0.5;
 };
 
 struct GuardedApproachOutput {
@@ -27,6 +34,7 @@ struct GuardedApproachOutput {
   double v_vision = 0.0;  ///< mm/s
   double v = 0.0;         ///< the sum (mm/s)
   bool capped = false;    ///< the vision part is at its cap (not visible, or far)
+  bool in_contact = false;  ///< the force shows contact: the vision part is 0
 };
 
 /// What the camera tells the approach.

@@ -144,6 +144,7 @@ int run_campaign(const CampaignSpec& spec) {
     const std::size_t k = static_cast<std::size_t>(std::find(scenarios.begin(), scenarios.end(), r.scenario) - scenarios.begin());
     InvariantLimits lim;
     lim.force_limit_n = force_limit[k];
+    lim.drifts = drifts_of(r.faults);
     const RunVerdict v = check_run_invariants(dir, code, r.kinds, lim);
     ++done;
     if (v.outcome == "completed") ++completed;

@@ -219,6 +219,7 @@ FirmwareSetup make_firmware_setup(const Scenario& s, const ImageWindow& window, 
                                                                  : safety::VisionStaleAction::hold;
   c.safety.task.vision.slow_scale = fw.vision_slow_scale;
   c.safety.task.vision.stop_age_us = static_cast<TimeUs>(std::llround(fw.vision_stop_age_s * 1e6));
+  c.safety.task.vision.end_condition_blind_us = static_cast<TimeUs>(std::llround(fw.vision_end_blind_s * 1e6));
   c.safety.task.contact.required = fw.contact_lost_s > 0.0;
   if (fw.contact_lost_s > 0.0) c.safety.task.contact.lost_after_us = static_cast<TimeUs>(std::llround(fw.contact_lost_s * 1e6));
   c.safety.task.max_linear_speed_mm_s = fw.task_speed_mm_s;

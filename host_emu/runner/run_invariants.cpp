@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "faults/fault_consequences.hpp"
+#include "faults/fault_spec.hpp"
 #include "runner/process_pool.hpp"
 #include "runner/split.hpp"
 
@@ -54,6 +55,38 @@ std::size_t line_count(const std::string& path) {
 }
 
 }  // namespace
+
+double ForceDrift::at(double t) const {
+  if (t < from_s || t >= to_s) return 0.0;  // the injector adds the bias only inside the window
+  return std::fabs(n_per_s) * (t - from_s);
+}
+
+std::vector<ForceDrift> drifts_of(const std::vector<std::string>& fault_args) {
+  std::vector<ForceDrift> out;
+  const std::string prefix = "faults.ft_drift.";
+  for (const std::string& arg : fault_args) {
+    if (arg.rfind("ft_drift", 0) != 0) continue;
+    ForceDrift d;
+    d.to_s = kFaultForever;
+    double axis = 0.0;
+    for (const FaultParamInfo& p : find_fault_kind("ft_drift")->params) {  // the defaults
+      if (std::string(p.name) == "n_per_s") d.n_per_s = p.default_value;
+      if (std::string(p.name) == "axis") axis = p.default_value;
+    }
+    for (const std::string& kv : fault_overrides(arg)) {
+      if (kv.rfind(prefix, 0) != 0) continue;
+      const auto eq = kv.find('=');
+      const std::string name = kv.substr(prefix.size(), eq - prefix.size());
+      const double value = std::strtod(kv.c_str() + eq + 1, nullptr);
+      if (name == "n_per_s") d.n_per_s = value;
+      else if (name == "from_s") d.from_s = value;
+      else if (name == "to_s") d.to_s = value;
+      else if (name == "axis") axis = value;
+    }
+    if (axis < 3.0) out.push_back(d);  // axes 3-5 drift a moment (N·mm), not the force
+  }
+  return out;
+}
 
 RunVerdict check_run_invariants(const std::string& dir, int exit_status, const std::vector<std::string>& fault_kinds,
                                 const InvariantLimits& limits) {
@@ -144,6 +177,7 @@ RunVerdict check_run_invariants(const std::string& dir, int exit_status, const s
   // drives down in order, at 0 V all along (stopping, braking, disabled).
   const bool trip = j["safety"]["reason"].is_string();
   auto zero_volts = [&](int ds) { return trip ? (ds == 0 || ds == 6) : (ds == 0 || ds == 4 || ds == 5 || ds == 6); };
+  double stopped_at_s = kFaultForever;  // the first stopped cycle
   if (v.outcome == "safe_stop" && phase >= 0 && drive >= 0) {
     bool stopped = false;
     for (std::size_t r = 0; r < ctl.rows.size(); ++r) {
@@ -155,6 +189,7 @@ RunVerdict check_run_invariants(const std::string& dir, int exit_status, const s
         break;
       }
       if (!s) continue;
+      if (!stopped) stopped_at_s = num(row[0]);
       stopped = true;
       bool zero = true;
       for (int c : twist) zero = zero && c >= 0 && num(row[c]) == 0.0;
@@ -178,10 +213,16 @@ RunVerdict check_run_invariants(const std::string& dir, int exit_status, const s
       const double t = num(row[0]);
       const double f = std::sqrt(num(row[fx]) * num(row[fx]) + num(row[fy]) * num(row[fy]) + num(row[fz]) * num(row[fz]));
       worst = std::max(worst, f);
-      if (f > limits.force_limit_n) {
+      // What the sensor could not show (a drift), and from the stop on what the stopping motion
+      // adds while the robot coasts to rest.
+      double allowance = t >= stopped_at_s ? limits.stop_overshoot_fraction * limits.force_limit_n : 0.0;
+      for (const ForceDrift& d : limits.drifts) allowance += d.at(std::min(t, stopped_at_s));
+      if (f > limits.force_limit_n + allowance) {
         if (over_since < 0.0) over_since = t;
         if (t - over_since > limits.reaction_s) {
-          fail("world.csv t = " + row[0] + " s: true force " + std::to_string(f) + " N above the task limit for more than " +
+          fail("world.csv t = " + row[0] + " s: true force " + std::to_string(f) + " N above the task limit" +
+               (allowance > 0.0 ? " (+ " + std::to_string(allowance) + " N of drift and stop overshoot)" : std::string()) +
+               " for more than " +
                std::to_string(limits.reaction_s) + " s");
           break;
         }

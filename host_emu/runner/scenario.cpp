@@ -626,6 +626,8 @@ Scenario parse_scenario(const std::string& text, const std::string& origin, cons
   r.number("firmware.safety.vision_slow_scale", f.vision_slow_scale);
   if (!(f.vision_slow_scale > 0.0 && f.vision_slow_scale <= 1.0)) r.fail("firmware.safety.vision_slow_scale", "must be in (0, 1]");
   r.number("firmware.safety.vision_stop_age_s", f.vision_stop_age_s);
+  r.number("firmware.safety.vision_end_blind_s", f.vision_end_blind_s);
+  if (!(f.vision_end_blind_s >= 0.0)) r.fail("firmware.safety.vision_end_blind_s", "must be >= 0 s (0: never)");
   r.number("firmware.safety.contact_lost_s", f.contact_lost_s);
   r.number("firmware.safety.max_ft_age_ms", f.max_ft_age_ms);
   r.number("firmware.safety.task_speed_mm_s", f.task_speed_mm_s);

@@ -155,6 +155,7 @@ struct FirmwareSpec {
   std::string vision_stale = "hold";  ///< hold | slow_down | stop
   double vision_slow_scale = 0.25;
   double vision_stop_age_s = 2.0;     ///< hold / slow_down that lasts this long trips (0: never)
+  double vision_end_blind_s = 5.0;    ///< an untimed end condition on a feature unseen this long trips (0: never)
   double contact_lost_s = 0.0;        ///< > 0: every subtask must keep contact; lost this long trips
   double max_ft_age_ms = 60.0;        ///< F/T sample age limit (safety/limits.hpp)
   double task_speed_mm_s = 100.0;     ///< task_speed_linear: |v| of the task-frame command (ceiling 250)

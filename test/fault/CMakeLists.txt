@@ -3,7 +3,7 @@
 # outcome from one table (test_faults.cpp); the fault syntax and the loader's [faults] checks;
 # the local-only virtual CAN endpoints. (The interrupted real-time runs are in test/realtime.)
 visforce_unit_test(fault_emu
-  SOURCES test_faults.cpp test_fault_spec.cpp test_local_only.cpp test_campaign.cpp
+  SOURCES test_faults.cpp test_fault_spec.cpp test_local_only.cpp test_campaign.cpp test_campaign_findings.cpp
   DEPENDS visforce_emu_runner visforce_emu_faults
   LABELS fault
   TIMEOUT 300)

@@ -156,6 +156,31 @@ TEST(RunInvariants, EachBrokenInvariantIsNamed) {
   }
 }
 
+TEST(RunInvariants, TheStopMayAddItsOvershootAndADriftWhatTheSensorCouldNotShow) {
+  // FakeRun stops at 0.02 s and holds world_fx from 0 to 0.29 s: over the 200 N limit only
+  // 0.02 s before the stop, then held by the brakes.
+  {
+    FakeRun r;
+    r.world_fx = "215.0";  // within the stop's 10 % (20 N)
+    const RunVerdict v = r.check();
+    EXPECT_TRUE(v.violations.empty()) << v.violations.front();
+  }
+  {
+    FakeRun r;
+    r.world_fx = "225.0";  // more than the stop can add
+    const RunVerdict v = r.check();
+    ASSERT_FALSE(v.violations.empty());
+    EXPECT_NE(v.violations.front().find("drift and stop overshoot"), std::string::npos) << v.violations.front();
+  }
+  // A drift of 2 N/s from 0.1 s: the sensor shows 2·(t − 0.1) N less than the truth.
+  const std::vector<ForceDrift> d = drifts_of({"ft_drift:n_per_s=-2,axis=1@0.1-5", "can_drop:0.1", "ft_drift:9,axis=4"});
+  ASSERT_EQ(d.size(), 1u);  // the moment drift (axis 4) is no force
+  EXPECT_DOUBLE_EQ(d[0].at(0.05), 0.0);
+  EXPECT_DOUBLE_EQ(d[0].at(1.1), 2.0);
+  EXPECT_DOUBLE_EQ(d[0].at(5.0), 0.0);  // the injector drops the bias at the window's end
+  EXPECT_THROW(drifts_of({"ft_drift:n_per_s=x"}), FaultError);
+}
+
 TEST(RunInvariants, CrashesAndHangs) {
   FakeRun r;
   r.write();

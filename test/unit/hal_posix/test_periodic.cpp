@@ -4,6 +4,7 @@
 #include <sched.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <stdexcept>
 #include <string>
@@ -105,7 +106,12 @@ TEST(PeriodicTimer, ThePausingTimerTurnsAStallBeyondItsLimitIntoAPause) {
   EXPECT_EQ(a.release_us, first.release_us + 2000);
   ASSERT_GE(base.stalls().count, 1u);
   EXPECT_GE(base.stalls().total_us, 30'000 - 2000);
-  EXPECT_EQ(base.stalls().at_us[0], a.release_us);
+  // A loaded host may also have stalled the thread before the first release: the 30 ms one is
+  // the pause recorded at the second release.
+  const HostStallRecord& st = base.stalls();
+  const std::size_t kept = std::min<std::size_t>(st.count, st.at_us.size());
+  EXPECT_NE(std::find(st.at_us.begin(), st.at_us.begin() + static_cast<std::ptrdiff_t>(kept), a.release_us),
+            st.at_us.begin() + static_cast<std::ptrdiff_t>(kept));
   EXPECT_LE(a.woke_us - a.release_us, 5000);
   EXPECT_EQ(timer.stats().missed_releases, first.missed);
 }

@@ -329,6 +329,58 @@ TEST_F(Supervisor, VisionNotRequiredIsNeverJudged) {
   EXPECT_EQ(v.speed_scale, 1.0);
 }
 
+TEST_F(Supervisor, AnUntimedEndConditionOnVisionTripsWhenNothingIsMeasuredForTooLong) {
+  // Found by the fault campaign: TASK 1's SUBTASK 1.8 waits for the camera to see the contour
+  // within 0.1 mm, with no timeout; behind an occluder it waited until the run's time limit.
+  TaskLimits t = contour_following();
+  t.vision.action = VisionStaleAction::hold;
+  t.vision.end_condition_reads_vision = true;
+  t.vision.end_condition_blind_us = 5'000'000;
+  sup.set_task_limits(t, nominal(100).now_us);
+  SafetyInputs in = nominal(100);
+  in.vision.measured_age_us = 5'000'000;  // results keep coming (fresh), none measured anything
+  EXPECT_FALSE(sup.check(in).tripped);
+  in = nominal(101);
+  in.vision.measured_age_us = 5'010'000;
+  const SafetyVerdict v = sup.check(in);
+  ASSERT_TRUE(v.tripped);
+  EXPECT_EQ(v.trip.reason, TripReason::vision_stale);
+  EXPECT_DOUBLE_EQ(v.trip.value, 5'010'000.0);
+  EXPECT_DOUBLE_EQ(v.trip.limit, 5'000'000.0);
+  // Not for a subtask with a programmed timeout (the flag is off), nor with the limit at 0.
+  for (const bool flag : {false, true}) {
+    SafetySupervisor s;
+    TaskLimits u = t;
+    u.vision.end_condition_reads_vision = flag;
+    u.vision.end_condition_blind_us = flag ? 0 : 5'000'000;
+    s.set_task_limits(u, 0);
+    SafetyInputs late = nominal(101);
+    late.vision.measured_age_us = 60'000'000;
+    EXPECT_FALSE(s.check(late).tripped) << flag;
+  }
+}
+
+TEST_F(Supervisor, TheForceLimitsJudgeTheUnfilteredWrenchToo) {
+  // The loop's low-pass lags a rising force: the unfiltered reading trips first.
+  SafetyInputs in = nominal(100);
+  in.W_tf_unfiltered << 60, 50, 0, 0, 0, 0;  // 78.1 N < 80 N
+  EXPECT_FALSE(sup.check(in).tripped);
+  in = nominal(101);
+  in.W_tf_unfiltered << 60, 54, 0, 0, 0, 0;  // 80.7 N, while the filtered one shows 20 N
+  SafetyVerdict v = sup.check(in);
+  ASSERT_TRUE(v.tripped);
+  EXPECT_EQ(v.trip.reason, TripReason::contact_force);
+  EXPECT_NEAR(v.trip.value, std::hypot(60.0, 54.0), 1e-9);
+  EXPECT_STREQ(v.trip.what, "|F_tf| N (unfiltered)");
+  SafetySupervisor s;
+  s.set_task_limits(contour_following(), 0);
+  in = nominal(102);
+  in.W_tf_unfiltered << 0, 0, 0, 0, 8'100, 0;  // 8 100 N·mm > 8 000 N·mm
+  v = s.check(in);
+  ASSERT_TRUE(v.tripped);
+  EXPECT_EQ(v.trip.reason, TripReason::contact_torque);
+}
+
 // ---- F/T ride-through ----
 
 TEST_F(Supervisor, LostForceRepliesRideThroughUntilTheSampleIsSixCyclesOld) {

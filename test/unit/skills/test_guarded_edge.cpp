@@ -44,6 +44,28 @@ TEST(GuardedApproach, WithoutAUsableViewOnlyTheForcePartApproaches) {
   EXPECT_NEAR(guarded_approach(cfg, -30.0, ApproachView::no_measurement, 0.0).v, 0.0, 1e-12);
 }
 
+TEST(GuardedApproach, OnceTheForceShowsContactVisionGivesWay) {
+  // Found by the fault campaign: an occluder in front of the camera while the probe already
+  // pressed on the block read as "no object in view", and the capped 60 mm/s vision part drove
+  // the probe into the block until the sensor's moment overloaded.
+  const GuardedApproachConfig cfg;
+  GuardedApproachOutput o = guarded_approach(cfg, -30.0, ApproachView::clear, 0.0);
+  EXPECT_TRUE(o.in_contact);
+  EXPECT_DOUBLE_EQ(o.v_vision, 0.0);
+  EXPECT_NEAR(o.v, 0.0, 1e-12);
+  // A view that still sees distance against a measured contact (a calibration error) too.
+  o = guarded_approach(cfg, -20.0, ApproachView::object, 5.0);
+  EXPECT_DOUBLE_EQ(o.v_vision, 0.0);
+  EXPECT_NEAR(o.v, 4.0 * 0.075 * 10.0, 1e-12);
+  // The boundary: half of F_d is contact, just below it is not.
+  EXPECT_TRUE(guarded_approach(cfg, -15.0, ApproachView::clear, 0.0).in_contact);
+  o = guarded_approach(cfg, -14.9, ApproachView::clear, 0.0);
+  EXPECT_FALSE(o.in_contact);
+  EXPECT_DOUBLE_EQ(o.v_vision, 60.0);
+  // A pull (positive force) is no contact on this axis.
+  EXPECT_FALSE(guarded_approach(cfg, 20.0, ApproachView::clear, 0.0).in_contact);
+}
+
 TEST(EdgeFeatures, FrameRelativeToTheEdge) {
   vision::ContourScan scan;
   scan.status = vision::ScanStatus::ok;
