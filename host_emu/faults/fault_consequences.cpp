@@ -12,8 +12,9 @@ const std::vector<std::string>& stop_reasons_for(const std::string& kind) {
   // gauge takes 20 replies), its wrong wrench acts on the force loop: the force and contact
   // checks. Vision faults stop on vision_stale after the hold, or a programmed subtask timeout
   // runs out while the task holds; while frames still come, but rarely, the contour is followed
-  // on older measurements and the tool may leave it (contact_lost: the controller does not yet
-  // slow down with the vision rate). An occluding object is an exposed image with a wrong scene
+  // on older measurements and the tool may leave it (contact_lost), or meet an inside corner
+  // that vision has not yet seen and push into its second wall until the force limit stops it
+  // (contact_force): the controller does not yet slow down with the vision rate. An occluding object is an exposed image with a wrong scene
   // in it: what vision measures in it can command any motion, and the supervisor's motion and
   // force limits are what stop it. A glitching encoder is a measured joint speed or position
   // out of range, or the drive layer's own check (drives_tripped, before the program runs). An
@@ -34,7 +35,7 @@ const std::vector<std::string>& stop_reasons_for(const std::string& kind) {
       {"ft_saturate", {"ft_sensor_fault", "sensor_overload", "contact_force", "contact_torque", "force_sensor_failed"}},
       {"ft_stuck", {"ft_sensor_fault", "contact_lost", "contact_force", "contact_torque", "sensor_overload", "force_sensor_failed"}},
       {"ft_drift", drift},
-      {"cam_drop", {"vision_stale", "subtask_timeout", "contact_lost"}},
+      {"cam_drop", {"vision_stale", "subtask_timeout", "contact_lost", "contact_force"}},
       {"cam_black", vision},
       {"cam_saturated", vision},
       {"cam_occlude", {"vision_stale", "subtask_timeout", "contact_lost", "contact_force", "contact_torque", "sensor_overload",
