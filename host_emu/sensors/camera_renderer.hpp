@@ -6,18 +6,24 @@
 // sub-image window; optionally the tool drawn as a dark disc. Writes into a caller-owned 8-bit
 // buffer and allocates nothing per frame.
 //
-// Speed comes from block culling: for each 8 × 8 block the scene reports a lower bound on the
-// image distance (px) from the block centre to any edge; blocks farther than their half-
-// diagonal from every edge are filled with one grey level, and only the others are shaded per
-// pixel.
+// Two paths give the same image within the documented tolerance (docs/emulator.md, "Rendering"):
+// the reference path shades 8 × 8 blocks from one sample where the scene proves the block is far
+// from every edge and pixel by pixel elsewhere, each with an exact closest-point query on the
+// contour; the fast path (a planar scene of one prism, no walls, no tool disc) marks in each
+// image row the pixels near the projected chords of a tessellated outline
+// (sensors/outline_tessellation.hpp), shades only those with the tessellation, and gives every
+// other pixel the grey of its side, which it knows from a shaded neighbour in the row.
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
-#include "plant/random.hpp"
+#include <memory>
+
 #include "plant/workpieces.hpp"
 #include "sensors/camera_models.hpp"
+#include "sensors/grey_noise.hpp"
+#include "sensors/outline_tessellation.hpp"
 
 namespace visforce::emu {
 
@@ -38,10 +44,13 @@ struct PixelShade {
 
 /// Anything the renderer can look at. shade() may keep warm-start state (it is called in scan
 /// order), so one scene is rendered by one thread at a time.
+class PlanarScene;
 class RenderScene {
  public:
   virtual ~RenderScene() = default;
   virtual PixelShade shade(const PixelRay& ray) const = 0;
+  /// The scene as a PlanarScene (for the renderer's fast path), or nullptr.
+  virtual const PlanarScene* planar() const { return nullptr; }
 };
 
 /// Fraction of the unit pixel square [−½, ½]² where a + g·x < 0 (exact for a straight edge):
@@ -67,13 +76,16 @@ class PlanarScene final : public RenderScene {
   /// Replaces the pose of object i (e.g. a moving part); allocation-free.
   void set_pose(int i, const Pose& T_abs_wp);
   PixelShade shade(const PixelRay& ray) const override;
+  const PlanarScene* planar() const override { return this; }
 
  private:
+  friend class CameraRenderer;
   struct Entry {
     const Workpiece* wp;
     Pose T_wp_abs;
     // Warm starts for the scan-ordered queries on the top and bottom planes.
     mutable ClosestHint top_hint, bottom_hint;
+    std::shared_ptr<const OutlineTessellation> tess;  // for the renderer's fast path
   };
   std::vector<Entry> objects_;
   double background_;
@@ -111,7 +123,10 @@ struct ImageWindow {
 
 struct RenderSettings {
   double noise_sigma = 2.0;  ///< Gaussian grey-level noise (grey levels, 0 = none)
-  int block = 8;             ///< culling block size (px)
+  int block = 8;             ///< culling block size (px); also the order of the noise draws
+  /// Always the reference path (exact closest points on the contour for every shaded pixel);
+  /// otherwise the fast path where the scene allows it.
+  bool reference = false;
 };
 
 class CameraRenderer {
@@ -132,19 +147,46 @@ class CameraRenderer {
   const CameraIntrinsics& intrinsics() const { return cam_; }
   /// Reseeds the noise generator.
   void seed(std::uint64_t s);
+  /// Fields rendered so far by the fast path and by the reference path.
+  std::uint64_t fast_fields() const { return fast_fields_; }
+  std::uint64_t reference_fields() const { return reference_fields_; }
 
  private:
   void render_field(const RenderScene& scene, const Pose& T_abs_cam, const ImageWindow& w,
                     int first_row, int row_step, std::uint8_t* out, std::ptrdiff_t stride,
                     const ToolDisc* tool);
+  void render_field_reference(const RenderScene& scene, const Pose& T_abs_cam,
+                              const ImageWindow& w, int first_row, int row_step,
+                              std::uint8_t* out, std::ptrdiff_t stride, const ToolDisc* tool);
+  bool render_field_fast(const PlanarScene& scene, const Pose& T_abs_cam, const ImageWindow& w,
+                         int first_row, int row_step, std::uint8_t* out, std::ptrdiff_t stride);
   PixelShade shade_pixel(const RenderScene& scene, const PixelRay& ray, const ToolDisc* tool) const;
   CameraIntrinsics cam_;
   RenderSettings settings_;
-  Xoshiro256 rng_;
-  // Standard normal quantiles at (i + ½)/4096: noise samples drawn with 12 random bits each.
-  std::vector<float> normal_table_;
-  std::uint64_t bits_ = 0;
-  int bits_left_ = 0;
+  GreyNoise noise_;
+  std::uint64_t fast_fields_ = 0, reference_fields_ = 0;
+  // Fast-path scratch, sized for the full image at construction.
+  struct Span {
+    int row, c_lo, c_hi, piece;
+  };
+  struct Marked {
+    int col;
+    bool exact, inside;
+    double cov;
+  };
+  std::size_t pixel_capacity_ = 0;
+  std::vector<std::uint8_t> cls_;  // per pixel: 0 outside, 1 inside, 2 mixed (grey in mixed_)
+  std::vector<double> mixed_;
+  std::vector<Span> spans_, sorted_;
+  std::vector<int> row_begin_, visible_;
+  std::vector<Vec2> proj_a_, proj_b_;
+  std::vector<Marked> marked_;
+  struct RowRef {
+    int state;  // 0 unknown, 1 known with a reference pixel, 2 known without one
+    int col;
+    bool inside;
+  };
+  std::vector<RowRef> row_ref_;
 };
 
 }  // namespace visforce::emu

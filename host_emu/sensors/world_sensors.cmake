@@ -4,6 +4,8 @@ visforce_host_library(visforce_emu_camera
   SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/camera_models.cpp
     ${CMAKE_CURRENT_LIST_DIR}/camera_renderer.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/grey_noise.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/outline_tessellation.cpp
   DEPENDS visforce_emu_plant visforce_core
   INCLUDES ${PROJECT_SOURCE_DIR}/host_emu)
 
