@@ -187,6 +187,7 @@ CameraRenderer::CameraRenderer(const CameraIntrinsics& intrinsics, const RenderS
   proj_b_.resize(16384);
   marked_.resize(static_cast<std::size_t>(fw));
   row_ref_.resize(static_cast<std::size_t>(fh));
+  row_out_.resize(static_cast<std::size_t>(fh));
 }
 
 void CameraRenderer::seed(std::uint64_t s) { noise_.seed(s); }
@@ -639,6 +640,7 @@ bool CameraRenderer::render_field_fast(const PlanarScene& scene, const Pose& T_a
   const double pure_grey[2] = {g_out, g_in};
   const int B = settings_.block;
   std::uint8_t tmp[64 * 64];
+  for (int k = 0; k < rows; ++k) row_out_[static_cast<std::size_t>(k)] = out + static_cast<std::ptrdiff_t>(first_row + row_step * k) * stride;
   for (int kr = 0; kr < rows; kr += B) {
     const int bh = std::min(B, rows - kr);
     for (int c0 = 0; c0 < W; c0 += B) {
@@ -660,7 +662,7 @@ bool CameraRenderer::render_field_fast(const PlanarScene& scene, const Pose& T_a
       if (uniform) {
         noise_.fill(tmp, bw * bh, table[c]);
         for (int i = 0; i < bh; ++i) {
-          std::uint8_t* dst = out + static_cast<std::ptrdiff_t>(first_row + row_step * (kr + i)) * stride + c0;
+          std::uint8_t* dst = row_out_[static_cast<std::size_t>(kr + i)] + c0;
           if (bw == 8) {
             std::memcpy(dst, tmp + i * 8, 8);  // one 8-byte move
           } else {

@@ -187,6 +187,7 @@ class CameraRenderer {
     bool inside;
   };
   std::vector<RowRef> row_ref_;
+  std::vector<std::uint8_t*> row_out_;
 };
 
 }  // namespace visforce::emu

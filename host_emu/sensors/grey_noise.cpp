@@ -60,13 +60,17 @@ void GreyNoise::fill(std::uint8_t* px, int n, const std::uint8_t* table) {
     *px++ = table[bits & 0xFFFu];
     bits >>= 12;
   }
-  for (; n >= 5; n -= 5, px += 5) {
-    const std::uint64_t b = rng_.next();
-    px[0] = table[b & 0xFFFu];
-    px[1] = table[(b >> 12) & 0xFFFu];
-    px[2] = table[(b >> 24) & 0xFFFu];
-    px[3] = table[(b >> 36) & 0xFFFu];
-    px[4] = table[(b >> 48) & 0xFFFu];
+  if (n >= 5) {
+    NoiseStream r = rng_;  // in registers for the loop
+    for (; n >= 5; n -= 5, px += 5) {
+      const std::uint64_t b = r.next();
+      px[0] = table[b & 0xFFFu];
+      px[1] = table[(b >> 12) & 0xFFFu];
+      px[2] = table[(b >> 24) & 0xFFFu];
+      px[3] = table[(b >> 36) & 0xFFFu];
+      px[4] = table[(b >> 48) & 0xFFFu];
+    }
+    rng_ = r;
   }
   if (n > 0) {
     bits = rng_.next();

@@ -18,6 +18,7 @@
 #include "core/units.hpp"
 #include "outlines/outline_part.hpp"
 #include "outlines/random_outline.hpp"
+#include "plant/random.hpp"
 #include "sensors/camera_renderer.hpp"
 
 namespace visforce::emu {
@@ -114,6 +115,15 @@ void along(const Workpiece& wp, const std::string& name, const std::vector<doubl
     if (c.corner_turn(i) == 0.0) continue;
     const ContourPoint p = c.at_arc_length(c.segment_start(i));
     check(scene, single(name + " corner " + std::to_string(i), above(p.point + Vec2(1.3, -0.7), wp.height + H, 0.1)));
+  }
+}
+
+TEST(RendererEquality, NoiseStreamIsXoshiro256) {
+  for (std::uint64_t seed : {1ull, 17ull, 2654435778ull}) {
+    Xoshiro256 a(seed);
+    NoiseStream b;
+    b.reseed(seed);
+    for (int i = 0; i < 1000; ++i) ASSERT_EQ(a.next(), b.next()) << seed << " " << i;
   }
 }
 
