@@ -582,8 +582,10 @@ bool CameraRenderer::render_field_fast(const PlanarScene& scene, const Pose& T_a
     const RowRef& r = row_ref_[static_cast<std::size_t>(k_from)];
     const Vec2 p = plane_point(k_from, r.col), q = plane_point(k_to, 0);
     bool in = r.inside;
+    const Vec2 slo = p.cwiseMin(q), shi = p.cwiseMax(q);
     for (int x = 0; x < nvis; ++x) {
       const OutlineTessellation::Piece& pc = tess.piece(visible_[static_cast<std::size_t>(x)]);
+      if (pc.lo.x() > shi.x() || pc.hi.x() < slo.x() || pc.lo.y() > shi.y() || pc.hi.y() < slo.y()) continue;
       if (crosses(p, q, pc.a, pc.a + pc.len * pc.e)) in = !in;
     }
     return in;
@@ -637,7 +639,6 @@ bool CameraRenderer::render_field_fast(const PlanarScene& scene, const Pose& T_a
   // Noise in the reference path's order (blocks, then rows, then columns): the same draws land
   // on the same pixels.
   const std::uint8_t* table[2] = {noise_.table_for(g_out), noise_.table_for(g_in)};
-  const double pure_grey[2] = {g_out, g_in};
   const int B = settings_.block;
   std::uint8_t tmp[64 * 64];
   for (int k = 0; k < rows; ++k) row_out_[static_cast<std::size_t>(k)] = out + static_cast<std::ptrdiff_t>(first_row + row_step * k) * stride;
@@ -682,8 +683,18 @@ bool CameraRenderer::render_field_fast(const PlanarScene& scene, const Pose& T_a
           noise_.fill(px, bw, table[cc]);
           continue;
         }
-        for (int j = 0; j < bw; ++j) {
-          px[j] = noise_.draw(cr[j] == 2 ? mixed_[at + static_cast<std::size_t>(j)] : pure_grey[cr[j]]);
+        // Runs of one pure grey by table, mixed pixels one by one (the same draws in order).
+        for (int j = 0; j < bw;) {
+          const std::uint8_t cj = cr[j];
+          if (cj == 2) {
+            px[j] = noise_.draw(mixed_[at + static_cast<std::size_t>(j)]);
+            ++j;
+            continue;
+          }
+          int e = j + 1;
+          while (e < bw && cr[e] == cj) ++e;
+          noise_.fill(px + j, e - j, table[cj]);
+          j = e;
         }
       }
     }
