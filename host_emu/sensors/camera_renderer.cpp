@@ -499,9 +499,10 @@ bool CameraRenderer::render_field_fast(const PlanarScene& scene, const Pose& T_a
         int cand[16];
         double lb[16];
         int nc = 0;
-        for (int x = 0; x < n && nc < 16; ++x) {
+        for (int x = 0; x < n; ++x) {
           if (b[x].c_lo > c) break;
           if (b[x].c_hi < c) continue;
+          if (nc == 16) return false;  // a crowded pixel: the reference path
           const double l = tess.chord_distance(b[x].piece, P) - tess.piece(b[x].piece).sag;
           int y = nc++;
           while (y > 0 && lb[y - 1] > l) {
