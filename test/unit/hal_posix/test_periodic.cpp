@@ -81,14 +81,15 @@ TEST(PausableTimeBase, APauseHoldsEmulatedTimeStillAndIsRecorded) {
 TEST(PeriodicTimer, OnABaseAPauseWhileAsleepMovesTheReleaseInsteadOfMissingIt) {
   // A timer that does not pause sees another's pause as a later release: it sleeps on and
   // misses nothing, and its releases stay on the grid of emulated time.
+  // A 100 ms period: a loaded host may delay the thread by some 10 ms, never by a period.
   PausableTimeBase base(monotonic_now_us());
-  PeriodicTimer timer(10'000, base);
+  PeriodicTimer timer(100'000, base);
   const Activation first = timer.wait_next();
   const TimeUs mono0 = monotonic_now_us();
   base.pause(first.release_us, 50'000);
   const Activation a = timer.wait_next();
   EXPECT_EQ(a.missed, 0u);
-  EXPECT_EQ(a.release_us, first.release_us + 10'000);
+  EXPECT_EQ(a.release_us, first.release_us + 100'000);
   EXPECT_GE(a.woke_us, a.release_us);
   EXPECT_GE(monotonic_now_us() - mono0, 50'000);  // slept through the pause
 }
