@@ -40,10 +40,17 @@ struct JointVelocityCommand {
   double scale = 1.0;
   int limiting_joint = -1;        ///< joint that set the scale, −1 when scale = 1
   double damping = 0.0;           ///< λ used (0 when well conditioned)
-  double sigma_min = 0.0;         ///< smallest singular value of W·J
+  /// Smallest singular value σ_min of W·J when damped (status near_singular). When well
+  /// conditioned (status ok) the solver only proves σ_min ≥ ε and reports ε, a lower bound;
+  /// weighted_sigma_min() gives the value.
+  double sigma_min = 0.0;
   double manipulability = 0.0;    ///< ∏ σ_i(W·J) = |det J| / L³ (dimensionless)
   JointSolveStatus status = JointSolveStatus::invalid_input;
 };
+
+/// σ_min of W·J (W = diag(1/L·I, I)) by a symmetric eigenvalue solve: a diagnostic, about ten
+/// times the cost of a well-conditioned solve. 0 for non-finite J or invalid parameters.
+double weighted_sigma_min(const Mat6& J, const DlsParameters& params = {});
 
 /// q̇ for the twist V = J·q̇: DLS on W·J, then uniform scaling to qdot_max. J and V may be in any
 /// one frame (J_ee with V_ee, or J_abs with the twist on abs axes); the singular values, and so

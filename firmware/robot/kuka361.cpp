@@ -101,25 +101,31 @@ void Kuka361::dh_frames(const JointVec& q, DhFrames& T_abs_i) const {
 }
 
 Kinematics Kuka361::kinematics(const JointVec& q) const {
-  DhFrames T;
-  dh_frames(q, T);
+  // One forward pass (A.16)-(A.17); only each step's axis z and origin o are kept.
+  const auto th = step_trig(trig_, dh_joints(q));
+  Frame34 M = Frame34::Identity();
+  std::array<Vec3, kDhSteps> z, o;
+  for (int i = 0; i < kDhSteps; ++i) {
+    z[i] = M.col(2);
+    o[i] = M.col(3);
+    apply_dh_step(M, trig_, i, th[i]);
+  }
   Kinematics k;
-  k.T_abs_ee = T[kDhSteps];
-  const Vec3 p_ee = k.T_abs_ee.translation();
+  k.T_abs_ee = to_pose(M);
+  const Vec3 p_ee = M.col(3);
   // Revolute step i turns about z of frame i-1 through its origin; d(θ_i)/d(q_j) = f_i · s_j.
   // Joint 5 drives two steps (5a with +q5, 5b with -q5), so its column is the sum of both.
   k.J_abs.setZero();
   for (int i = 0; i < kDhSteps; ++i) {
     const int j = kKuka361Dh[i].joint;
     const double gain = kKuka361Dh[i].joint_factor * signs_[j];
-    const Vec3 z = T[i].linear().col(2);
-    const Vec3 o = T[i].translation();
-    k.J_abs.block<3, 1>(0, j) += gain * z.cross(p_ee - o);
-    k.J_abs.block<3, 1>(3, j) += gain * z;
+    k.J_abs.block<3, 1>(0, j) += gain * z[i].cross(p_ee - o[i]);
+    k.J_abs.block<3, 1>(3, j) += gain * z[i];
   }
-  const Mat3 Rt = k.T_abs_ee.linear().transpose();
-  k.J_ee.topRows<3>() = Rt * k.J_abs.topRows<3>();
-  k.J_ee.bottomRows<3>() = Rt * k.J_abs.bottomRows<3>();
+  // J_ee = diag(Rᵀ, Rᵀ)·J_abs, R = R_abs_ee.
+  const Mat3 Rt = M.leftCols<3>().transpose();
+  k.J_ee.topRows<3>().noalias() = Rt * k.J_abs.topRows<3>();
+  k.J_ee.bottomRows<3>().noalias() = Rt * k.J_abs.bottomRows<3>();
   return k;
 }
 

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include "core/units.hpp"
 #include "no_allocation.hpp"
@@ -44,6 +46,103 @@ Twist random_twist(std::mt19937& gen, double v, double w) {
   return V;
 }
 
+// The solver before its structured rewrite (eigenvalues of M each step, LU for the exact
+// solve), kept as the reference the new one must agree with.
+JointVelocityCommand reference_solve(const Mat6& J, const Twist& V, const JointVec& qdot_max,
+                                     const DlsParameters& params = {}) {
+  JointVelocityCommand out;
+  const double L = params.characteristic_length_mm;
+  Mat6 WJ = J;
+  WJ.topRows<3>() /= L;
+  Twist WV = V;
+  WV.head<3>() /= L;
+  const Mat6 M = WJ * WJ.transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat6> eig(M, Eigen::EigenvaluesOnly);
+  const Vec6 sigma2 = eig.info() == Eigen::Success ? Vec6(eig.eigenvalues().cwiseMax(0.0)) : Vec6::Zero();
+  out.sigma_min = std::sqrt(sigma2[0]);
+  out.manipulability = std::sqrt(sigma2.prod());
+  const double eps = params.sigma_threshold;
+  double lambda2 = 0.0;
+  if (out.sigma_min < eps) {
+    const double r = out.sigma_min / eps;
+    lambda2 = (1.0 - r * r) * params.max_damping * params.max_damping;
+  }
+  out.damping = std::sqrt(lambda2);
+  JointVec qdot;
+  if (lambda2 == 0.0) {
+    qdot = Eigen::PartialPivLU<Mat6>(WJ).solve(WV);
+    out.status = JointSolveStatus::ok;
+  } else {
+    Mat6 Md = M;
+    Md.diagonal().array() += lambda2;
+    qdot = WJ.transpose() * Eigen::LLT<Mat6>(Md).solve(WV);
+    out.status = JointSolveStatus::near_singular;
+  }
+  for (int j = 0; j < kJoints; ++j) {
+    const double a = std::abs(qdot[j]);
+    if (a * out.scale > qdot_max[j]) {
+      out.scale = qdot_max[j] / a;
+      out.limiting_joint = j;
+    }
+  }
+  out.qdot = out.scale * qdot;
+  return out;
+}
+
+// The same command as the reference solver, to 1e-9 relative, on random configurations and on
+// configurations approaching each of the three singularities (wrist q5 → 0, stretched elbow,
+// wrist centre over axis 1), across the damping threshold.
+TEST(TwistToJoint, AgreesWithTheReferenceSolver) {
+  std::mt19937 gen(25);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  const Kuka361 robot(kComradeSigns);
+  const DlsParameters p;
+  int damped = 0, exact = 0;
+  auto check = [&](const JointVec& q, const Twist& V, const JointVec& limits) {
+    const Mat6 J = robot.jacobian_ee(q);
+    const JointVelocityCommand c = twist_to_joint_velocities(J, V, limits);
+    const JointVelocityCommand r = reference_solve(J, V, limits);
+    const double rs = std::abs(r.sigma_min - p.sigma_threshold);
+    if (rs < 1e-12) return;  // on the threshold itself either branch is right
+    ASSERT_EQ(c.status, r.status) << q.transpose();
+    EXPECT_LE((c.qdot - r.qdot).norm(), 1e-9 * r.qdot.norm() + 1e-15) << q.transpose();
+    EXPECT_NEAR(c.scale, r.scale, 1e-9 * r.scale);
+    EXPECT_EQ(c.limiting_joint, r.limiting_joint);
+    EXPECT_NEAR(c.damping, r.damping, 1e-9 * p.max_damping);
+    EXPECT_NEAR(c.manipulability, r.manipulability, 1e-9 * (r.manipulability + 1e-9));
+    if (r.status == JointSolveStatus::near_singular) {
+      ++damped;
+      EXPECT_NEAR(c.sigma_min, r.sigma_min, 1e-12);
+    } else {
+      ++exact;
+      EXPECT_EQ(c.sigma_min, p.sigma_threshold);
+      EXPECT_NEAR(weighted_sigma_min(J), r.sigma_min, 1e-12);
+    }
+  };
+  for (int i = 0; i < 2000; ++i) {
+    JointVec q;
+    for (int j = 0; j < 6; ++j) q[j] = u(gen);
+    const JointVec limits = i % 2 == 0 ? JointVec::Constant(1.0) : JointVec::Constant(1e9);
+    check(q, random_twist(gen, 50.0, 0.1), limits);
+  }
+  for (double t : {0.1, 0.05, 0.041, 0.039, 0.03, 0.01, 1e-3, 1e-6, 0.0}) {
+    for (int i = 0; i < 20; ++i) {
+      JointVec q;
+      for (int j = 0; j < 6; ++j) q[j] = u(gen);
+      JointVec qw = q, qe = q, qs = q;
+      qw[4] = t;  // wrist: axes 4 and 6 aligned
+      qe[2] = t;  // elbow stretched (θ3 offset π/2 makes q3 = 0 the stretched arm)
+      check(qw, random_twist(gen, 20.0, 0.05), JointVec::Constant(1.0));
+      check(qe, random_twist(gen, 20.0, 0.05), JointVec::Constant(1.0));
+      qs[1] = 0.0;
+      qs[2] = t;
+      check(qs, random_twist(gen, 20.0, 0.05), JointVec::Constant(1.0));
+    }
+  }
+  EXPECT_GT(damped, 100);
+  EXPECT_GT(exact, 1000);
+}
+
 TEST(TwistToJoint, ReproducesTheTwistAwayFromSingularities) {
   std::mt19937 gen(21);
   const Kuka361 robot(kComradeSigns);
@@ -74,7 +173,15 @@ TEST(TwistToJoint, ReportsSingularValuesAndManipulability) {
     const JointVec q = regular_q(gen, robot, 1e-3);
     const Mat6 J = robot.jacobian_abs(q);
     const JointVelocityCommand c = twist_to_joint_velocities(J, Twist::Zero(), JointVec::Ones());
-    EXPECT_NEAR(c.sigma_min, independent_sigma_min(weighted(J, 500.0)), 1e-9);
+    const double sigma = independent_sigma_min(weighted(J, 500.0));
+    EXPECT_NEAR(weighted_sigma_min(J), sigma, 1e-9);
+    // The command carries σ_min itself only when it damps; otherwise the bound ε ≤ σ_min.
+    if (c.status == JointSolveStatus::near_singular) {
+      EXPECT_NEAR(c.sigma_min, sigma, 1e-9);
+    } else {
+      EXPECT_EQ(c.sigma_min, DlsParameters{}.sigma_threshold);
+      EXPECT_LE(c.sigma_min, sigma + 1e-12);
+    }
     EXPECT_NEAR(c.manipulability, std::abs(J.determinant()) / (500.0 * 500.0 * 500.0),
                 1e-9 * (1.0 + c.manipulability));
     EXPECT_TRUE(c.qdot.isZero(0));
