@@ -27,11 +27,14 @@ void LateralContact::reset() {
 
 LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
   LateralContactResult res;
-  const ContourPoint cp = contour_->closest(centre_nominal, &hint_);
+  // The queries below need the point, normal and distance only: s and theta are filled in
+  // for the reported contact point alone (Contour::complete).
+  const ContourPoint cp = contour_->closest_point(centre_nominal, &hint_);
   res.contact = cp;
   if (cp.distance >= r_) {  // the nominal disc does not reach the contour
     was_in_contact_ = false;
     res.centre_actual = centre_nominal;
+    contour_->complete(res.contact);
     return res;
   }
   // Frictionless position: the disc pushed back along the distance gradient until it touches.
@@ -46,7 +49,7 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
       at = cp;
       return c0;
     }
-    at = contour_->closest(c0 + e * t0, &hint_);
+    at = contour_->closest_point(c0 + e * t0, &hint_);
     return Vec2(at.point + r_ * at.normal);
   };
   auto ratio = [&](const Vec2& c, const ContourPoint& at, double& fn) {
@@ -59,7 +62,7 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
   res.sliding = mu_ == 0.0;
   if (was_in_contact_ && mu_ > 0.0) {
     // Stuck: the disc stays where it was, as long as the spring force there lies in the cone.
-    ContourPoint at_prev = contour_->closest(prev_actual_, &hint_);
+    ContourPoint at_prev = contour_->closest_point(prev_actual_, &hint_);
     double fn_prev;
     const double rho_prev = ratio(prev_actual_, at_prev, fn_prev);
     if (fn_prev > 0.0 && std::abs(rho_prev) <= mu_) {
@@ -97,6 +100,7 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
   res.force = (c_act - centre_nominal) / kinv_;  // the probe spring, on the robot
   res.contact = ca;
   res.contact.distance = 0.0;
+  contour_->complete(res.contact);
   if (res.two_walls) {
     // The resultant of both walls; its tangential part (along the first wall) is what the
     // second wall pushes back, not friction.
@@ -113,7 +117,7 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
 
 bool LateralContact::wedge(const ContourPoint& first, Vec2& c, Vec2& second_point) {
   constexpr double kTol = 1e-9;
-  const ContourPoint q = contour_->closest(c, &wedge_hint_);
+  const ContourPoint q = contour_->closest_point(c, &wedge_hint_);
   if (!(q.distance < r_ - 1e-7) || q.segment == first.segment) return false;
   // Two walls, each a half-plane at its foot: the centre where the disc touches both is the
   // intersection of the walls offset by r_t. Curved walls: re-linearise at the new feet.

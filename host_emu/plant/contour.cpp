@@ -135,27 +135,37 @@ double Contour::signed_distance(const Vec2& q, ClosestHint* hint, Vec2* gradient
   return d;
 }
 
-ContourPoint Contour::closest(const Vec2& q, ClosestHint* hint) const {
+ContourPoint Contour::closest_point(const Vec2& q, ClosestHint* hint) const {
   const Nearest f = nearest(q, hint);
-  const Segment& seg = *segments_[static_cast<std::size_t>(f.segment)];
   ContourPoint cp;
   cp.point = f.foot.p;
   cp.tangent = f.foot.t;
   cp.curvature = f.foot.curvature;
+  cp.param = f.foot.param;
   int vseg;
   cp.distance = sign_and_normal(q, f, cp.normal, cp.vertex, vseg);
   cp.segment = f.segment;
   if (cp.vertex) {
     cp.segment = vseg;
-    cp.s = starts_[static_cast<std::size_t>(vseg)];
+    cp.param = segments_[static_cast<std::size_t>(vseg)]->param_begin();
     cp.tangent = Vec2(-cp.normal.y(), cp.normal.x());
     cp.curvature = turns_[static_cast<std::size_t>(vseg)] > 0.0
                        ? std::numeric_limits<double>::infinity()
                        : -std::numeric_limits<double>::infinity();
-  } else {
-    cp.s = starts_[static_cast<std::size_t>(f.segment)] + seg.arc_of_param(f.foot.param);
   }
+  cp.s = cp.theta = std::numeric_limits<double>::quiet_NaN();
+  return cp;
+}
+
+void Contour::complete(ContourPoint& cp) const {
+  const std::size_t i = static_cast<std::size_t>(cp.segment);
+  cp.s = cp.vertex ? starts_[i] : starts_[i] + segments_[i]->arc_of_param(cp.param);
   cp.theta = std::atan2(cp.tangent.y(), cp.tangent.x());
+}
+
+ContourPoint Contour::closest(const Vec2& q, ClosestHint* hint) const {
+  ContourPoint cp = closest_point(q, hint);
+  complete(cp);
   return cp;
 }
 
@@ -166,7 +176,8 @@ ContourPoint Contour::at_arc_length(double s) const {
   const std::size_t i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, (it - starts_.begin()) - 1));
   const Segment& seg = *segments_[i];
   ContourPoint cp;
-  seg.eval(seg.param_of_arc(s - starts_[i]), cp.point, cp.tangent, cp.curvature);
+  cp.param = seg.param_of_arc(s - starts_[i]);
+  seg.eval(cp.param, cp.point, cp.tangent, cp.curvature);
   cp.normal = right_normal(cp.tangent);
   cp.s = s;
   cp.theta = std::atan2(cp.tangent.y(), cp.tangent.x());
@@ -269,6 +280,22 @@ void ArcSegment::bounds(Vec2& lo, Vec2& hi) const {
 
 // ---- SineOffsetSegment ---------------------------------------------------------------------
 
+namespace {
+
+// sin and cos of a + d from those of a (sn, cs), for |d| <= kSineSmallTurn: Taylor series to
+// d^9 and d^10 (truncation below 1e-22), so that Newton's small steps need no libm call.
+constexpr double kSineSmallTurn = 0.05;  // rad
+void sine_rotate_small(double d, double& sn, double& cs) {
+  const double d2 = d * d;
+  const double sd = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0) * (1.0 - d2 * (1.0 / 72.0)))));
+  const double cd1 = -d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0) * (1.0 - d2 * (1.0 / 90.0)))));  // cos d − 1
+  const double s = sn + (sn * cd1 + cs * sd);
+  cs = cs + (cs * cd1 - sn * sd);
+  sn = s;
+}
+
+}  // namespace
+
 SineOffsetSegment::SineOffsetSegment(double amplitude, double period, double tool_radius,
                                      double x0, double x1)
     : a_(amplitude), k_(kTwoPi / period), r_(tool_radius), x0_(x0), x1_(x1) {
@@ -280,6 +307,7 @@ SineOffsetSegment::SineOffsetSegment(double amplitude, double period, double too
     throw std::invalid_argument("SineOffsetSegment: tool radius exceeds the path's radius of curvature");
   }
   reach_ = kappa_max > 0.0 ? 1.0 / kappa_max : std::numeric_limits<double>::infinity();
+  theta0_ = std::atan(a_ * k_ * std::cos(k_ * x0_));
   const int cells = std::max(1, static_cast<int>(std::ceil((x1 - x0) / (period / 64.0))));
   cell_w_ = (x1 - x0) / cells;
   cell_s_.resize(static_cast<std::size_t>(cells) + 1);
@@ -293,7 +321,34 @@ SineOffsetSegment::SineOffsetSegment(double amplitude, double period, double too
     cell_s_[static_cast<std::size_t>(i) + 1] =
         cell_s_[static_cast<std::size_t>(i)] + gauss_legendre8(speed, a, a + cell_w_);
   }
-  length_ = arc_of_param(x1_);
+  length_ = arc_of_param_quadrature(x1_);
+  // Chebyshev interpolation of the edge arc length on cells of P/128: the arc length is
+  // analytic with its nearest complex singularity about 0.6 rad (in k·x) off the real axis, so
+  // 12 coefficients on a cell of 0.05 rad half-width leave an error far below rounding.
+  const int arc_cells = std::max(1, static_cast<int>(std::ceil((x1 - x0) / (period / 128.0))));
+  arc_w_ = (x1 - x0) / arc_cells;
+  arc_base_.resize(static_cast<std::size_t>(arc_cells));
+  arc_coef_.resize(static_cast<std::size_t>(arc_cells) * kArcCoefficients);
+  constexpr int N = kArcCoefficients;
+  for (int i = 0; i < arc_cells; ++i) {
+    const double a = x0 + i * arc_w_;
+    const double base = arc_of_param_quadrature(a);
+    arc_base_[static_cast<std::size_t>(i)] = base;
+    std::array<double, N> f{};
+    for (int m = 0; m < N; ++m) {
+      const double t = std::cos(kPi * (m + 0.5) / N);
+      f[static_cast<std::size_t>(m)] = arc_of_param_quadrature(a + 0.5 * (t + 1.0) * arc_w_) - base;
+    }
+    for (int j = 0; j < N; ++j) {
+      double c = 0.0;
+      for (int m = 0; m < N; ++m) c += f[static_cast<std::size_t>(m)] * std::cos(kPi * j * (m + 0.5) / N);
+      arc_coef_[static_cast<std::size_t>(i * N + j)] = (j == 0 ? 1.0 : 2.0) * c / N;
+    }
+  }
+  eval(x0_, end0_.p, end0_.t, end0_.curvature);
+  end0_.param = x0_;
+  eval(x1_, end1_.p, end1_.t, end1_.curvature);
+  end1_.param = x1_;
 }
 
 Vec2 SineOffsetSegment::path_point(double x) const { return Vec2(x, a_ * std::sin(k_ * x)); }
@@ -304,9 +359,8 @@ double SineOffsetSegment::path_curvature(double x) const {
   return -a_ * k_ * k_ * std::sin(k_ * x) / (w2 * std::sqrt(w2));
 }
 
-void SineOffsetSegment::eval(double x, Vec2& p, Vec2& t, double& curvature) const {
-  x = std::clamp(x, x0_, x1_);
-  const double sn = std::sin(k_ * x), cs = std::cos(k_ * x);
+void SineOffsetSegment::eval_trig(double x, double sn, double cs, Vec2& p, Vec2& t,
+                                  double& curvature) const {
   const double slope = a_ * k_ * cs;
   const double w = std::sqrt(1.0 + slope * slope);
   t = Vec2(1.0, slope) / w;
@@ -314,6 +368,11 @@ void SineOffsetSegment::eval(double x, Vec2& p, Vec2& t, double& curvature) cons
   p = Vec2(x, a_ * sn) + r_ * n_left;
   const double kc = -a_ * k_ * k_ * sn / (w * w * w);
   curvature = kc / (1.0 - r_ * kc);  // offset of a curve towards its centre of curvature
+}
+
+void SineOffsetSegment::eval(double x, Vec2& p, Vec2& t, double& curvature) const {
+  x = std::clamp(x, x0_, x1_);
+  eval_trig(x, std::sin(k_ * x), std::cos(k_ * x), p, t, curvature);
 }
 
 double SineOffsetSegment::path_arc(double x) const {
@@ -329,12 +388,28 @@ double SineOffsetSegment::path_arc(double x) const {
   return cell_s_[i] + gauss_legendre8(speed, a, x);
 }
 
-double SineOffsetSegment::arc_of_param(double x) const {
+double SineOffsetSegment::arc_of_param_quadrature(double x) const {
   x = std::clamp(x, x0_, x1_);
   // ds_e = ds_c - r dθ: the edge is shorter than the path where the path turns left.
   const double theta = std::atan(a_ * k_ * std::cos(k_ * x));
-  const double theta0 = std::atan(a_ * k_ * std::cos(k_ * x0_));
-  return path_arc(x) - r_ * (theta - theta0);
+  return path_arc(x) - r_ * (theta - theta0_);
+}
+
+double SineOffsetSegment::arc_of_param(double x) const {
+  x = std::clamp(x, x0_, x1_);
+  const std::size_t cells = arc_base_.size();
+  std::size_t i = static_cast<std::size_t>((x - x0_) / arc_w_);
+  if (i >= cells) i = cells - 1;
+  const double t = 2.0 * (x - (x0_ + static_cast<double>(i) * arc_w_)) / arc_w_ - 1.0;
+  // Clenshaw's recurrence for Σ c_j T_j(t).
+  const double* c = &arc_coef_[i * kArcCoefficients];
+  double b1 = 0.0, b2 = 0.0;
+  for (int j = kArcCoefficients - 1; j >= 1; --j) {
+    const double b0 = 2.0 * t * b1 - b2 + c[j];
+    b2 = b1;
+    b1 = b0;
+  }
+  return arc_base_[i] + (t * b1 - b2 + c[0]);
 }
 
 double SineOffsetSegment::param_of_arc(double u) const {
@@ -352,11 +427,10 @@ double SineOffsetSegment::param_of_arc(double u) const {
 }
 
 // Safeguarded Newton for the foot of q on the path c within [lo, hi] (g'(x) = (c - q)·c').
-double SineOffsetSegment::newton_foot(const Vec2& q, double x, double lo, double hi,
-                                      bool& ok) const {
+double SineOffsetSegment::newton_foot(const Vec2& q, double x, double lo, double hi, bool& ok,
+                                      double& sn, double& cs) const {
   ok = false;
   for (int it = 0; it < 50; ++it) {
-    const double sn = std::sin(k_ * x), cs = std::cos(k_ * x);
     const double dy = a_ * sn - q.y();
     const double slope = a_ * k_ * cs;
     const double g1 = (x - q.x()) + dy * slope;
@@ -366,6 +440,13 @@ double SineOffsetSegment::newton_foot(const Vec2& q, double x, double lo, double
     double xn = g2 > 0.0 ? x - g1 / g2 : 0.5 * (lo + hi);
     if (!(xn >= lo && xn <= hi)) xn = 0.5 * (lo + hi);  // safeguard: bisect the bracket
     const double step = std::abs(xn - x);
+    const double turn = k_ * (xn - x);
+    if (std::abs(turn) <= kSineSmallTurn) {
+      sine_rotate_small(turn, sn, cs);
+    } else {
+      sn = std::sin(k_ * xn);
+      cs = std::cos(k_ * xn);
+    }
     x = xn;
     // Newton converges quadratically: after a step below 1e-6 mm the error is ~ step²/R, far
     // below 1e-10 mm (R >= 17 mm here).
@@ -377,8 +458,12 @@ double SineOffsetSegment::newton_foot(const Vec2& q, double x, double lo, double
   return x;
 }
 
-Segment::Foot SineOffsetSegment::foot_at(const Vec2& q, double x) const {
-  return foot_at_param(q, std::clamp(x, x0_, x1_));
+Segment::Foot SineOffsetSegment::foot_trig(const Vec2& q, double x, double sn, double cs) const {
+  Foot f;
+  f.param = x;
+  eval_trig(x, sn, cs, f.p, f.t, f.curvature);
+  f.dist2 = (q - f.p).squaredNorm();
+  return f;
 }
 
 Segment::Foot SineOffsetSegment::foot(const Vec2& q, double hint) const {
@@ -387,16 +472,16 @@ Segment::Foot SineOffsetSegment::foot(const Vec2& q, double hint) const {
   if (std::isfinite(hint)) {
     const double h = std::clamp(hint, x0_, x1_);
     const double win = 0.25 / k_ * kTwoPi;  // a quarter period either side
+    double sn = std::sin(k_ * h), cs = std::cos(k_ * h);
     bool ok;
-    const double x = newton_foot(q, h, std::max(x0_, h - win), std::min(x1_, h + win), ok);
-    if (ok && x > x0_ && x < x1_) {
-      const Foot f = foot_at(q, x);
-      const Vec2 path = f.p - r_ * Vec2(-f.t.y(), f.t.x());  // c(x) = e(x) − r·n_L
-      if ((q - path).norm() < 0.999 * reach_) return f;
+    const double x = newton_foot(q, h, std::max(x0_, h - win), std::min(x1_, h + win), ok, sn, cs);
+    if (ok && x > x0_ && x < x1_ && (q - Vec2(x, a_ * sn)).norm() < 0.999 * reach_) {
+      return foot_trig(q, x, sn, cs);
     }
   }
   // Global: the foot lies within D0 = |q - c(clamp(q.x))| of q.x; sample that interval, then
-  // refine the best sample.
+  // refine the best sample. The samples' sines by rotation (the recurrence's rounding, ~n ulp,
+  // only matters for the choice between two samples equally near).
   const double xc = std::clamp(q.x(), x0_, x1_);
   const double d0 = (q - path_point(xc)).norm();
   const double lo = std::max(x0_, q.x() - d0), hi = std::min(x1_, q.x() + d0);
@@ -404,19 +489,30 @@ Segment::Foot SineOffsetSegment::foot(const Vec2& q, double hint) const {
   const int n = std::clamp(static_cast<int>(std::ceil((hi - lo) / (period / 48.0))), 1, 4096);
   const double step = (hi - lo) / n;
   double best_x = xc, best = std::numeric_limits<double>::infinity();
-  for (int i = 0; i <= n; ++i) {
-    const double x = lo + i * step;
-    const double d = (q - path_point(x)).squaredNorm();
-    if (d < best) {
-      best = d;
-      best_x = x;
+  {
+    double sn = std::sin(k_ * lo), cs = std::cos(k_ * lo);
+    const double sd = std::sin(k_ * step), cd = std::cos(k_ * step);
+    for (int i = 0; i <= n; ++i) {
+      const double x = lo + i * step;
+      const double d = (q - Vec2(x, a_ * sn)).squaredNorm();
+      if (d < best) {
+        best = d;
+        best_x = x;
+      }
+      const double s_next = sn * cd + cs * sd;
+      cs = cs * cd - sn * sd;
+      sn = s_next;
     }
   }
+  double sn = std::sin(k_ * best_x), cs = std::cos(k_ * best_x);
   bool ok;
   const double x = newton_foot(q, best_x, std::max(x0_, best_x - step),
-                               std::min(x1_, best_x + step), ok);
+                               std::min(x1_, best_x + step), ok, sn, cs);
   // The ends of the segment are candidates too (the foot may be clamped).
-  const Foot fx = foot_at(q, x), fa = foot_at(q, x0_), fb = foot_at(q, x1_);
+  const Foot fx = foot_trig(q, x, sn, cs);
+  Foot fa = end0_, fb = end1_;
+  fa.dist2 = (q - fa.p).squaredNorm();
+  fb.dist2 = (q - fb.p).squaredNorm();
   if (fa.dist2 < fx.dist2 && fa.dist2 <= fb.dist2) return fa;
   if (fb.dist2 < fx.dist2) return fb;
   return fx;

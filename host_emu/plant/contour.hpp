@@ -41,6 +41,7 @@ struct ContourPoint {
   double distance = 0.0;   ///< closest(): signed distance of the query point (mm), > 0 outside
   bool vertex = false;     ///< the point is a sharp corner of the outline
   int segment = 0;         ///< index of the segment that holds the point
+  double param = 0.0;      ///< the segment's native parameter τ of the point
 };
 
 /// One smooth piece of an outline. It has its own native parameter τ in [τ_begin, τ_end] (the
@@ -100,6 +101,12 @@ class Contour {
 
   /// Closest point of the outline to q, with the signed distance of q. Allocation-free.
   ContourPoint closest(const Vec2& q, ClosestHint* hint = nullptr) const;
+  /// closest() without the arc length s and the tangent angle theta (both NaN): for iterations
+  /// that use only the point, normal, curvature and distance. complete() adds them later, so
+  /// that closest_point() then complete() gives exactly what closest() gives.
+  ContourPoint closest_point(const Vec2& q, ClosestHint* hint = nullptr) const;
+  /// Fills in s and theta of a point from closest_point().
+  void complete(ContourPoint& cp) const;
   /// Signed distance of q (mm): > 0 outside the object, < 0 inside; optionally its gradient
   /// (the `normal` of closest()). Cheaper than closest(): no arc length, no curvature.
   double signed_distance(const Vec2& q, ClosestHint* hint = nullptr,
@@ -216,17 +223,33 @@ class SineOffsetSegment final : public Segment {
   double path_curvature(double x) const;
   /// The tool-centre path point c(x).
   Vec2 path_point(double x) const;
+  /// Arc length of the edge from x0 to x by quadrature (8-point Gauss-Legendre from a table of
+  /// the path's arc length every P/64): the reference the Chebyshev cells of arc_of_param()
+  /// are fitted to.
+  double arc_of_param_quadrature(double x) const;
 
  private:
-  double newton_foot(const Vec2& q, double x, double lo, double hi, bool& ok) const;
-  Foot foot_at(const Vec2& q, double x) const;
+  // Safeguarded Newton on g'(x) = (c − q)·c'; sn, cs: sin and cos of k·x on entry, of k at the
+  // returned x on exit.
+  double newton_foot(const Vec2& q, double x, double lo, double hi, bool& ok, double& sn,
+                     double& cs) const;
+  // eval() with sin(k·x), cos(k·x) given.
+  void eval_trig(double x, double sn, double cs, Vec2& p, Vec2& t, double& curvature) const;
+  Foot foot_trig(const Vec2& q, double x, double sn, double cs) const;
   double path_arc(double x) const;  // arc length of the path c from x0 to x
 
   double a_, k_, r_, x0_, x1_;
   double length_ = 0.0;
   double reach_ = 0.0;  // distance from c below which the foot on c is unique
+  double theta0_ = 0.0;  // tangent angle of c at x0
   std::vector<double> cell_s_;  // arc length of c at the cell boundaries
   double cell_w_ = 0.0;
+  // arc_of_param(): per cell of width arc_w_ (P/128) the edge arc length at its start and the
+  // Chebyshev coefficients of the arc length within it (kArcCoefficients each).
+  static constexpr int kArcCoefficients = 12;
+  std::vector<double> arc_base_, arc_coef_;
+  double arc_w_ = 0.0;
+  Foot end0_, end1_;  // the feet at x0 and x1 (dist2 unset)
 };
 
 /// Full ellipse (closed by itself): centre c, semi-axes a (along the direction at angle phi)

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 
@@ -13,6 +14,43 @@
 #include "tff/text.hpp"
 
 namespace visforce::emu {
+
+// The exact binary value ±m·2^-shift times 10^precision, rounded to an integer (ties to even) in
+// 128-bit arithmetic: m·10^precision < 2^53·2^30.
+char* write_fixed(char* p, double v, int precision) {
+  static constexpr std::uint64_t kPow10[10] = {1,      10,      100,      1000,      10000,
+                                               100000, 1000000, 10000000, 100000000, 1000000000};
+  if (!(std::fabs(v) < 1e9) || precision < 0 || precision > 9) {
+    return std::to_chars(p, p + 64, v, std::chars_format::fixed, precision).ptr;
+  }
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(v);
+  const int biased = static_cast<int>((bits >> 52) & 0x7FFu);
+  const std::uint64_t frac = bits & ((std::uint64_t{1} << 52) - 1);
+  const std::uint64_t m = biased == 0 ? frac : (frac | (std::uint64_t{1} << 52));
+  const int shift = biased == 0 ? 1074 : 1075 - biased;  // v = ±m·2^-shift, shift > 22 here
+  const unsigned __int128 n = static_cast<unsigned __int128>(m) * kPow10[precision];
+  std::uint64_t q = 0;  // the rounded multiple of 10^-precision (< 1e18)
+  if (shift < 128) {
+    const unsigned __int128 whole = n >> shift;
+    const unsigned __int128 rem = n - (whole << shift);
+    const unsigned __int128 half = static_cast<unsigned __int128>(1) << (shift - 1);
+    q = static_cast<std::uint64_t>(whole);
+    if (rem > half || (rem == half && (q & 1u) != 0u)) ++q;
+  }  // else v < 2^-127·2^83: rounds to 0
+  if ((bits >> 63) != 0u) *p++ = '-';
+  const std::uint64_t ip = q / kPow10[precision];
+  std::uint64_t fp = q - ip * kPow10[precision];
+  p = std::to_chars(p, p + 24, ip).ptr;
+  if (precision > 0) {
+    *p++ = '.';
+    for (int i = precision - 1; i >= 0; --i) {
+      p[i] = static_cast<char>('0' + fp % 10u);
+      fp /= 10u;
+    }
+    p += precision;
+  }
+  return p;
+}
 
 namespace {
 
@@ -26,8 +64,7 @@ void num(std::string& out, double v, int precision) {
     return;
   }
   char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, precision);
-  out.append(buf, r.ptr);
+  out.append(buf, write_fixed(buf, v, precision));
 }
 void num(std::string& out, std::int64_t v) {
   char buf[32];

@@ -108,6 +108,13 @@ struct RunStats {
 
 class FrameLog;
 
+/// Writes v with `precision` (0..9) decimals at p and returns the end: the same text as
+/// std::to_chars(p, end, v, std::chars_format::fixed, precision) (the exact binary value rounded
+/// to the nearest multiple of 10^-precision, ties to even), several times faster for |v| < 1e9;
+/// to_chars(p, p + 64, ...) itself beyond that, as the recorder always did (|v| < 1e60 fits).
+/// v finite.
+char* write_fixed(char* p, double v, int precision);
+
 class Recorder {
  public:
   Recorder(const std::string& out_dir, const Scenario& s, const FirmwareSetup& f, partitions::Channels& ch);
