@@ -21,6 +21,8 @@ LateralContact::LateralContact(const Contour& contour, double radius, double com
 
 void LateralContact::reset() {
   was_in_contact_ = false;
+  prev_on_normal_ = false;
+  prev_slid_ = false;
   hint_ = ClosestHint{};
   wedge_hint_ = ClosestHint{};
 }
@@ -60,9 +62,13 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
   Vec2 c_act = c0;
   ContourPoint ca = cp;
   res.sliding = mu_ == 0.0;
+  bool slid = false;
   if (was_in_contact_ && mu_ > 0.0) {
     // Stuck: the disc stays where it was, as long as the spring force there lies in the cone.
-    ContourPoint at_prev = contour_->closest_point(prev_actual_, &hint_);
+    // The foot of the previous actual centre: the previous contact point itself when the disc
+    // sat on its normal at distance r_t (one wall, and not beyond the centre of curvature of a
+    // concave wall), else a query.
+    ContourPoint at_prev = prev_on_normal_ ? prev_contact_ : contour_->closest_point(prev_actual_, &hint_);
     double fn_prev;
     const double rho_prev = ratio(prev_actual_, at_prev, fn_prev);
     if (fn_prev > 0.0 && std::abs(rho_prev) <= mu_) {
@@ -73,7 +79,9 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
       const double sign = fn_prev > 0.0 ? std::copysign(1.0, rho_prev)
                                         : std::copysign(1.0, (prev_actual_ - c0).dot(t0));
       const double target = sign * mu_;
-      double e = target * compression;
+      // Start from e ∝ compression: the previous step's ratio e/compression when it slid the
+      // same way (it changes little from step to step), else the flat-wall value μ.
+      double e = (prev_slid_ && prev_target_ == target ? prev_gain_ : target) * compression;
       for (int it = 0; it < 8; ++it) {
         c_act = on_path(e, ca);
         double fn;
@@ -86,6 +94,9 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
       }
       c_act = on_path(e, ca);
       res.sliding = true;
+      slid = true;
+      prev_target_ = target;
+      prev_gain_ = e / compression;
     }
   }
   res.in_contact = true;
@@ -112,11 +123,17 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
   }
   was_in_contact_ = true;
   prev_actual_ = c_act;
+  prev_contact_ = ca;
+  prev_slid_ = slid;
+  prev_on_normal_ = !res.two_walls && r_ * ca.curvature > -0.5;
   return res;
 }
 
 bool LateralContact::wedge(const ContourPoint& first, Vec2& c, Vec2& second_point) {
   constexpr double kTol = 1e-9;
+  // Another wall can only overlap the disc where a segment other than the first comes within
+  // r_t of its centre: without one the query below would find nothing (the same answer).
+  if (!contour_->other_segment_within(c, first.segment, r_ - 1e-7)) return false;
   const ContourPoint q = contour_->closest_point(c, &wedge_hint_);
   if (!(q.distance < r_ - 1e-7) || q.segment == first.segment) return false;
   // Two walls, each a half-plane at its foot: the centre where the disc touches both is the

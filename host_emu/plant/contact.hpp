@@ -72,6 +72,11 @@ class LateralContact {
   double r_, kinv_, mu_;
   bool was_in_contact_ = false;
   Vec2 prev_actual_ = Vec2::Zero();
+  ContourPoint prev_contact_{};   // the contact point of the previous step
+  bool prev_on_normal_ = false;   // prev_actual_ lies on its normal at distance r: its foot
+  bool prev_slid_ = false;        // the previous step slid, with
+  double prev_target_ = 0.0;      //   this friction ratio (±μ)
+  double prev_gain_ = 0.0;        //   and tangential shift e / compression
   ClosestHint hint_;
   ClosestHint wedge_hint_;
 };

@@ -85,6 +85,15 @@ Contour::Nearest Contour::nearest(const Vec2& q, ClosestHint* hint) const {
   return best;
 }
 
+bool Contour::other_segment_within(const Vec2& q, int segment, double d) const {
+  for (std::size_t k = 0; k < segments_.size(); ++k) {
+    if (static_cast<int>(k) == segment) continue;
+    const Vec2 gap = (seg_lo_[k] - q).cwiseMax(q - seg_hi_[k]).cwiseMax(Vec2::Zero());
+    if (gap.squaredNorm() < d * d) return true;
+  }
+  return false;
+}
+
 double Contour::sign_and_normal(const Vec2& q, const Nearest& f, Vec2& normal, bool& vertex,
                                 int& vertex_segment) const {
   const int n = segment_count();
@@ -345,6 +354,12 @@ SineOffsetSegment::SineOffsetSegment(double amplitude, double period, double too
       arc_coef_[static_cast<std::size_t>(i * N + j)] = (j == 0 ? 1.0 : 2.0) * c / N;
     }
   }
+  const int trig_cells = std::max(1, static_cast<int>(std::ceil((x1 - x0) / (period / 256.0))));
+  trig_w_ = (x1 - x0) / trig_cells;
+  for (int j = 0; j <= trig_cells; ++j) {
+    trig_sn_.push_back(std::sin(k_ * (x0 + j * trig_w_)));
+    trig_cs_.push_back(std::cos(k_ * (x0 + j * trig_w_)));
+  }
   eval(x0_, end0_.p, end0_.t, end0_.curvature);
   end0_.param = x0_;
   eval(x1_, end1_.p, end1_.t, end1_.curvature);
@@ -426,36 +441,61 @@ double SineOffsetSegment::param_of_arc(double u) const {
   return x;
 }
 
-// Safeguarded Newton for the foot of q on the path c within [lo, hi] (g'(x) = (c - q)·c').
+// Safeguarded Halley iteration for the foot of q on the path c within [lo, hi]: the root of
+// g1 = (c − q)·c', with g2 = c'·c' + (c − q)·c'' and g3 = 3 c'·c'' + (c − q)·c''' (cubic
+// convergence: from the previous step's foot, a first step of 0.05 mm leaves ~1e-6 mm, the
+// next ~1e-18 mm).
 double SineOffsetSegment::newton_foot(const Vec2& q, double x, double lo, double hi, bool& ok,
                                       double& sn, double& cs) const {
   ok = false;
+  const double ak = a_ * k_, ak2 = ak * k_, ak3 = ak2 * k_;
   for (int it = 0; it < 50; ++it) {
     const double dy = a_ * sn - q.y();
-    const double slope = a_ * k_ * cs;
+    const double slope = ak * cs;   // c'_y
+    const double bend = -ak2 * sn;  // c''_y
     const double g1 = (x - q.x()) + dy * slope;
-    const double g2 = 1.0 + slope * slope - dy * a_ * k_ * k_ * sn;
+    const double g2 = 1.0 + slope * slope + dy * bend;
+    const double g3 = 3.0 * slope * bend - dy * ak3 * cs;
     if (g1 > 0.0) hi = std::min(hi, x);
     if (g1 < 0.0) lo = std::max(lo, x);
-    double xn = g2 > 0.0 ? x - g1 / g2 : 0.5 * (lo + hi);
-    if (!(xn >= lo && xn <= hi)) xn = 0.5 * (lo + hi);  // safeguard: bisect the bracket
+    const double den = 2.0 * g2 * g2 - g1 * g3;
+    double xn = g2 > 0.0 && den > 0.0 ? x - 2.0 * g1 * g2 / den : 0.5 * (lo + hi);
+    bool halley = g2 > 0.0 && den > 0.0;
+    if (!(xn >= lo && xn <= hi)) {  // safeguard: bisect the bracket
+      xn = 0.5 * (lo + hi);
+      halley = false;
+    }
     const double step = std::abs(xn - x);
     const double turn = k_ * (xn - x);
     if (std::abs(turn) <= kSineSmallTurn) {
       sine_rotate_small(turn, sn, cs);
     } else {
-      sn = std::sin(k_ * xn);
-      cs = std::cos(k_ * xn);
+      trig(xn, sn, cs);
     }
     x = xn;
-    // Newton converges quadratically: after a step below 1e-6 mm the error is ~ step²/R, far
-    // below 1e-10 mm (R >= 17 mm here).
-    if (step < 1e-6 || hi - lo < 1e-12 * (1.0 + std::abs(x))) {
+    // After a Halley step below 1e-4 mm the error is ~ step³/R², far below 1e-10 mm (R >= 17 mm
+    // here); after a bisection only a step below 1e-10 mm (or a closed bracket) will do.
+    if (step < (halley ? 1e-4 : 1e-10) || hi - lo < 1e-12 * (1.0 + std::abs(x))) {
       ok = true;
       break;
     }
   }
   return x;
+}
+
+void SineOffsetSegment::trig(double x, double& sn, double& cs) const {
+  // The nearest table point x_j, then a rotation by k·(x − x_j), |k·(x − x_j)| <= π/256.
+  const double u = std::clamp((x - x0_) / trig_w_, 0.0, static_cast<double>(trig_sn_.size() - 1));
+  const std::size_t j = static_cast<std::size_t>(u + 0.5);
+  const double d = k_ * (x - (x0_ + static_cast<double>(j) * trig_w_));
+  if (!(std::abs(d) <= kSineSmallTurn)) {  // x outside the segment
+    sn = std::sin(k_ * x);
+    cs = std::cos(k_ * x);
+    return;
+  }
+  sn = trig_sn_[j];
+  cs = trig_cs_[j];
+  sine_rotate_small(d, sn, cs);
 }
 
 Segment::Foot SineOffsetSegment::foot_trig(const Vec2& q, double x, double sn, double cs) const {
@@ -472,7 +512,8 @@ Segment::Foot SineOffsetSegment::foot(const Vec2& q, double hint) const {
   if (std::isfinite(hint)) {
     const double h = std::clamp(hint, x0_, x1_);
     const double win = 0.25 / k_ * kTwoPi;  // a quarter period either side
-    double sn = std::sin(k_ * h), cs = std::cos(k_ * h);
+    double sn, cs;
+    trig(h, sn, cs);
     bool ok;
     const double x = newton_foot(q, h, std::max(x0_, h - win), std::min(x1_, h + win), ok, sn, cs);
     if (ok && x > x0_ && x < x1_ && (q - Vec2(x, a_ * sn)).norm() < 0.999 * reach_) {
@@ -490,7 +531,8 @@ Segment::Foot SineOffsetSegment::foot(const Vec2& q, double hint) const {
   const double step = (hi - lo) / n;
   double best_x = xc, best = std::numeric_limits<double>::infinity();
   {
-    double sn = std::sin(k_ * lo), cs = std::cos(k_ * lo);
+    double sn, cs;
+    trig(lo, sn, cs);
     const double sd = std::sin(k_ * step), cd = std::cos(k_ * step);
     for (int i = 0; i <= n; ++i) {
       const double x = lo + i * step;
@@ -504,7 +546,8 @@ Segment::Foot SineOffsetSegment::foot(const Vec2& q, double hint) const {
       sn = s_next;
     }
   }
-  double sn = std::sin(k_ * best_x), cs = std::cos(k_ * best_x);
+  double sn, cs;
+  trig(best_x, sn, cs);
   bool ok;
   const double x = newton_foot(q, best_x, std::max(x0_, best_x - step),
                                std::min(x1_, best_x + step), ok, sn, cs);

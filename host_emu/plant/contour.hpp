@@ -125,6 +125,9 @@ class Contour {
   /// Turning angle of the tangent at the start of segment i (rad, > 0 left turn = convex
   /// corner); 0 where the outline is smooth.
   double corner_turn(int i) const { return turns_[static_cast<std::size_t>(i)]; }
+  /// True when the bounding box of a segment other than `segment` lies closer than d to q
+  /// (so that no other segment can hold a point closer than d when it returns false).
+  bool other_segment_within(const Vec2& q, int segment, double d) const;
   /// Bounding box of the whole outline.
   Vec2 bounds_lo() const { return lo_; }
   Vec2 bounds_hi() const { return hi_; }
@@ -236,6 +239,8 @@ class SineOffsetSegment final : public Segment {
   // eval() with sin(k·x), cos(k·x) given.
   void eval_trig(double x, double sn, double cs, Vec2& p, Vec2& t, double& curvature) const;
   Foot foot_trig(const Vec2& q, double x, double sn, double cs) const;
+  // sin(k·x), cos(k·x) from the table below and a small rotation (no libm call).
+  void trig(double x, double& sn, double& cs) const;
   double path_arc(double x) const;  // arc length of the path c from x0 to x
 
   double a_, k_, r_, x0_, x1_;
@@ -250,6 +255,9 @@ class SineOffsetSegment final : public Segment {
   std::vector<double> arc_base_, arc_coef_;
   double arc_w_ = 0.0;
   Foot end0_, end1_;  // the feet at x0 and x1 (dist2 unset)
+  // sin and cos of k·x every P/256 from x0 (Newton's starting points).
+  std::vector<double> trig_sn_, trig_cs_;
+  double trig_w_ = 0.0;
 };
 
 /// Full ellipse (closed by itself): centre c, semi-axes a (along the direction at angle phi)
