@@ -79,9 +79,12 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
       const double sign = fn_prev > 0.0 ? std::copysign(1.0, rho_prev)
                                         : std::copysign(1.0, (prev_actual_ - c0).dot(t0));
       const double target = sign * mu_;
-      // Start from e ∝ compression: the previous step's ratio e/compression when it slid the
-      // same way (it changes little from step to step), else the flat-wall value μ.
-      double e = (prev_slid_ && prev_target_ == target ? prev_gain_ : target) * compression;
+      // Start from e ∝ compression: the ratio e/compression extrapolated from the previous two
+      // steps when they slid the same way (it changes smoothly from step to step), else the
+      // flat-wall value μ.
+      const bool same = prev_slid_ && prev_target_ == target;
+      const double gain = !same ? target : (slide_run_ >= 2 ? 2.0 * prev_gain_ - prev_gain2_ : prev_gain_);
+      double e = gain * compression;
       for (int it = 0; it < 8; ++it) {
         c_act = on_path(e, ca);
         double fn;
@@ -95,7 +98,9 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
       c_act = on_path(e, ca);
       res.sliding = true;
       slid = true;
+      slide_run_ = same ? slide_run_ + 1 : 1;
       prev_target_ = target;
+      prev_gain2_ = prev_gain_;
       prev_gain_ = e / compression;
     }
   }

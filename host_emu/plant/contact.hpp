@@ -76,7 +76,9 @@ class LateralContact {
   bool prev_on_normal_ = false;   // prev_actual_ lies on its normal at distance r: its foot
   bool prev_slid_ = false;        // the previous step slid, with
   double prev_target_ = 0.0;      //   this friction ratio (±μ)
-  double prev_gain_ = 0.0;        //   and tangential shift e / compression
+  double prev_gain_ = 0.0;        //   and tangential shift e / compression,
+  double prev_gain2_ = 0.0;       //   that of the step before,
+  int slide_run_ = 0;             //   and the number of such steps in a row
   ClosestHint hint_;
   ClosestHint wedge_hint_;
 };

@@ -292,12 +292,19 @@ void ArcSegment::bounds(Vec2& lo, Vec2& hi) const {
 namespace {
 
 // sin and cos of a + d from those of a (sn, cs), for |d| <= kSineSmallTurn: Taylor series to
-// d^9 and d^10 (truncation below 1e-22), so that Newton's small steps need no libm call.
+// d^9 and d^10 (truncation below 1e-22), fewer terms for tiny d, so that Newton's small steps
+// need no libm call.
 constexpr double kSineSmallTurn = 0.05;  // rad
 void sine_rotate_small(double d, double& sn, double& cs) {
   const double d2 = d * d;
-  const double sd = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0) * (1.0 - d2 * (1.0 / 72.0)))));
-  const double cd1 = -d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0) * (1.0 - d2 * (1.0 / 90.0)))));  // cos d − 1
+  double sd, cd1;  // sin d, cos d − 1
+  if (std::abs(d) <= 2e-3) {  // Newton's last steps: to d^5 and d^6 (truncation below 1e-22)
+    sd = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
+    cd1 = -d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
+  } else {
+    sd = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0) * (1.0 - d2 * (1.0 / 72.0)))));
+    cd1 = -d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0) * (1.0 - d2 * (1.0 / 90.0)))));
+  }
   const double s = sn + (sn * cd1 + cs * sd);
   cs = cs + (cs * cd1 - sn * sd);
   sn = s;
