@@ -21,17 +21,22 @@ LateralContact::LateralContact(const Contour& contour, double radius, double com
 
 void LateralContact::reset() {
   was_in_contact_ = false;
+  prev_on_normal_ = false;
+  prev_slid_ = false;
   hint_ = ClosestHint{};
   wedge_hint_ = ClosestHint{};
 }
 
 LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
   LateralContactResult res;
-  const ContourPoint cp = contour_->closest(centre_nominal, &hint_);
+  // The queries below need the point, normal and distance only: s and theta are filled in
+  // for the reported contact point alone (Contour::complete).
+  const ContourPoint cp = contour_->closest_point(centre_nominal, &hint_);
   res.contact = cp;
   if (cp.distance >= r_) {  // the nominal disc does not reach the contour
     was_in_contact_ = false;
     res.centre_actual = centre_nominal;
+    contour_->complete(res.contact);
     return res;
   }
   // Frictionless position: the disc pushed back along the distance gradient until it touches.
@@ -46,7 +51,7 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
       at = cp;
       return c0;
     }
-    at = contour_->closest(c0 + e * t0, &hint_);
+    at = contour_->closest_point(c0 + e * t0, &hint_);
     return Vec2(at.point + r_ * at.normal);
   };
   auto ratio = [&](const Vec2& c, const ContourPoint& at, double& fn) {
@@ -57,9 +62,13 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
   Vec2 c_act = c0;
   ContourPoint ca = cp;
   res.sliding = mu_ == 0.0;
+  bool slid = false;
   if (was_in_contact_ && mu_ > 0.0) {
     // Stuck: the disc stays where it was, as long as the spring force there lies in the cone.
-    ContourPoint at_prev = contour_->closest(prev_actual_, &hint_);
+    // The foot of the previous actual centre: the previous contact point itself when the disc
+    // sat on its normal at distance r_t (one wall, and not beyond the centre of curvature of a
+    // concave wall), else a query.
+    ContourPoint at_prev = prev_on_normal_ ? prev_contact_ : contour_->closest_point(prev_actual_, &hint_);
     double fn_prev;
     const double rho_prev = ratio(prev_actual_, at_prev, fn_prev);
     if (fn_prev > 0.0 && std::abs(rho_prev) <= mu_) {
@@ -70,7 +79,12 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
       const double sign = fn_prev > 0.0 ? std::copysign(1.0, rho_prev)
                                         : std::copysign(1.0, (prev_actual_ - c0).dot(t0));
       const double target = sign * mu_;
-      double e = target * compression;
+      // Start from e ∝ compression: the ratio e/compression extrapolated from the previous two
+      // steps when they slid the same way (it changes smoothly from step to step), else the
+      // flat-wall value μ.
+      const bool same = prev_slid_ && prev_target_ == target;
+      const double gain = !same ? target : (slide_run_ >= 2 ? 2.0 * prev_gain_ - prev_gain2_ : prev_gain_);
+      double e = gain * compression;
       for (int it = 0; it < 8; ++it) {
         c_act = on_path(e, ca);
         double fn;
@@ -83,6 +97,11 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
       }
       c_act = on_path(e, ca);
       res.sliding = true;
+      slid = true;
+      slide_run_ = same ? slide_run_ + 1 : 1;
+      prev_target_ = target;
+      prev_gain2_ = prev_gain_;
+      prev_gain_ = e / compression;
     }
   }
   res.in_contact = true;
@@ -97,6 +116,7 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
   res.force = (c_act - centre_nominal) / kinv_;  // the probe spring, on the robot
   res.contact = ca;
   res.contact.distance = 0.0;
+  contour_->complete(res.contact);
   if (res.two_walls) {
     // The resultant of both walls; its tangential part (along the first wall) is what the
     // second wall pushes back, not friction.
@@ -108,12 +128,18 @@ LateralContactResult LateralContact::step(const Vec2& centre_nominal) {
   }
   was_in_contact_ = true;
   prev_actual_ = c_act;
+  prev_contact_ = ca;
+  prev_slid_ = slid;
+  prev_on_normal_ = !res.two_walls && r_ * ca.curvature > -0.5;
   return res;
 }
 
 bool LateralContact::wedge(const ContourPoint& first, Vec2& c, Vec2& second_point) {
   constexpr double kTol = 1e-9;
-  const ContourPoint q = contour_->closest(c, &wedge_hint_);
+  // Another wall can only overlap the disc where a segment other than the first comes within
+  // r_t of its centre: without one the query below would find nothing (the same answer).
+  if (!contour_->other_segment_within(c, first.segment, r_ - 1e-7)) return false;
+  const ContourPoint q = contour_->closest_point(c, &wedge_hint_);
   if (!(q.distance < r_ - 1e-7) || q.segment == first.segment) return false;
   // Two walls, each a half-plane at its foot: the centre where the disc touches both is the
   // intersection of the walls offset by r_t. Curved walls: re-linearise at the new feet.
