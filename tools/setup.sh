@@ -13,6 +13,29 @@ PACKAGES=(
   valgrind clang libclang-rt-14-dev
   can-utils
 )
+# Optional: only for the OpenCV baseline in bench_vision (test/timing). Their absence never
+# fails the setup; installing them may (a warning, the required install still stands).
+OPTIONAL_PACKAGES=(
+  libopencv-dev
+)
+
+install_optional() {
+  local opt_missing=()
+  for p in "${OPTIONAL_PACKAGES[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+      opt_missing+=("$p")
+    fi
+  done
+  [ ${#opt_missing[@]} -eq 0 ] && return 0
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "visforce setup: optional packages not installed (bench_vision's OpenCV baseline): ${opt_missing[*]}"
+    return 0
+  fi
+  if ! apt-get install -y --no-install-recommends "${opt_missing[@]}"; then
+    echo "visforce setup: warning: could not install the optional packages ${opt_missing[*]}"
+  fi
+  return 0
+}
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -22,6 +45,7 @@ for p in "${PACKAGES[@]}"; do
 done
 
 if [ ${#missing[@]} -eq 0 ]; then
+  install_optional
   exit 0
 fi
 
@@ -37,3 +61,4 @@ if ! apt-get install -y --no-install-recommends "${missing[@]}"; then
   apt-get update
   apt-get install -y --no-install-recommends "${missing[@]}"
 fi
+install_optional

@@ -67,7 +67,9 @@ struct RectangleConfig {
   int window = 32;  ///< side of the square edge windows (even; ≤ kMaxEdgeWindow for isef_lines)
   PrincipalPoint principal{-1.0, -1.0};  ///< negative: the image centre
   EdgeMethod edge_method = EdgeMethod::relative_area;
-  IsefConfig isef{};  ///< for isef_lines (the polarity is set per edge)
+  /// for isef_lines (the polarity is set per edge); the |D1| moment, whose smoothing suits the
+  /// 24 short, blurred lines of an edge window better than the step area (docs/vision.md)
+  IsefConfig isef{.subpixel = SubpixelMethod::d1_moment};
 };
 
 /// Features of a dark rectangle lying roughly centred and horizontal in the image.

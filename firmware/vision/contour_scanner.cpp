@@ -22,10 +22,13 @@ const char* to_string(ScanStatus s) {
 
 namespace {
 
-// One scan line sampled into `buf`: sample m sits at a = a0 + m of the scan frame.
+// One scan line: sample m sits at a = a0 + m of the scan frame; only the samples an edge search
+// reads are filled in (fill_line).
 struct LineSamples {
   int count = 0;
   double a0 = 0.0;
+  int row = -1;           // rows: the image row
+  double u_b = 0.0, v_b = 0.0;  // rotated: the pixel position of a = 0
 };
 
 struct Geometry {
@@ -35,16 +38,16 @@ struct Geometry {
   int half_length;
 };
 
-LineSamples sample_line(const ImageView& img, const Geometry& g, double b, std::array<float, kMaxLineLength>& buf) {
+LineSamples line_geometry(const ImageView& img, const Geometry& g, double b) {
   LineSamples s;
   if (g.rows) {
-    const int v = static_cast<int>(std::lround(g.v_c - b));
-    if (v < 0 || v >= img.height()) return s;
-    const int w = img.width() < kMaxLineLength ? img.width() : kMaxLineLength;
-    const std::uint8_t* p = img.row(v);
-    for (int u = 0; u < w; ++u) buf[static_cast<std::size_t>(u)] = static_cast<float>(p[u]);
-    s.count = w;
+    const double row = g.v_c - b;  // an integer for the even line spacings; rounded otherwise
+    if (!(row >= -0.5)) return s;
+    const int v = static_cast<int>(row + 0.5);
+    if (v >= img.height()) return s;
+    s.count = img.width() < kMaxLineLength ? img.width() : kMaxLineLength;
     s.a0 = -g.u_c;
+    s.row = v;
     return s;
   }
   // Pixel position of scan-frame point (a, b): u = u_c + a·ca - b·sa, v = v_c - a·sa - b·ca.
@@ -78,13 +81,22 @@ LineSamples sample_line(const ImageView& img, const Geometry& g, double b, std::
   const double first = std::ceil(a_lo - 1e-9);
   int count = static_cast<int>(std::floor(a_hi + 1e-9) - first) + 1;
   count = count > kMaxLineLength ? kMaxLineLength : count;
-  for (int m = 0; m < count; ++m) {
-    const double a = first + m;
-    buf[static_cast<std::size_t>(m)] = static_cast<float>(sample_bilinear(img, u_b + a * g.ca, v_b - a * g.sa));
-  }
   s.count = count;
   s.a0 = first;
+  s.u_b = u_b;
+  s.v_b = v_b;
   return s;
+}
+
+// Fills samples [lo, hi) of the line into buf.
+void fill_line(const ImageView& img, const Geometry& g, const LineSamples& s, int lo, int hi,
+               std::array<float, kMaxLineLength>& buf) {
+  lo = lo > 0 ? lo : 0;
+  hi = hi < s.count ? hi : s.count;
+  for (int m = lo; m < hi; ++m) {
+    const double a = s.a0 + m;
+    buf[static_cast<std::size_t>(m)] = static_cast<float>(sample_bilinear(img, s.u_b + a * g.ca, s.v_b - a * g.sa));
+  }
 }
 
 // x = c0 + c1·y + c2·y² by least squares; its largest residual normal to the tangent at y = 0
@@ -163,8 +175,9 @@ void fit_tangent(ContourScan& scan, const ScanConfig& config) {
   const double angle = scan.frame_angle;
   const double theta_s = contour_angle(*fit);
   // The fitted line's point at b = 0 of the scan frame, in image-plane coordinates.
-  t.point_x = scan.origin_x_p + fit->b * std::cos(angle);
-  t.point_y = scan.origin_y_p + fit->b * std::sin(angle);
+  const bool axis_aligned = angle == 0.0;  // rows: no trigonometry of the frame
+  t.point_x = scan.origin_x_p + fit->b * (axis_aligned ? 1.0 : std::cos(angle));
+  t.point_y = scan.origin_y_p + (axis_aligned ? 0.0 : fit->b * std::sin(angle));
   t.theta = theta_s + angle;
   if (config.orient_by_polarity) {
     // The normal (cos θ, sin θ) must point along +a where the grey level rises.
@@ -176,8 +189,12 @@ void fit_tangent(ContourScan& scan, const ScanConfig& config) {
     const double along = std::cos(t.theta) * std::cos(angle) + std::sin(t.theta) * std::sin(angle);
     if ((votes >= 0) != (along > 0.0)) t.theta += t.theta > 0.0 ? -3.14159265358979323846 : 3.14159265358979323846;
   }
-  const double c = std::cos(t.theta);
-  t.x_p = std::fabs(c) > 1e-9 ? t.point_x + t.point_y * std::tan(t.theta) : t.point_x;
+  if (axis_aligned && !config.orient_by_polarity) {
+    t.x_p = t.point_x + t.point_y * -fit->a;  // tan θ = -a (6.9)
+  } else {
+    const double c = std::cos(t.theta);
+    t.x_p = std::fabs(c) > 1e-9 ? t.point_x + t.point_y * std::tan(t.theta) : t.point_x;
+  }
   scan.status = fit->max_residual > config.max_residual ? ScanStatus::jump : ScanStatus::ok;
 }
 
@@ -201,21 +218,25 @@ ContourScan scan_contour(const ImageView& image, const ScanConfig& config) {
   scan.origin_x_p = g.u_c - c_x;
   scan.origin_y_p = c_y - g.v_c;
   scan.frame_angle = config.frame.angle;
+  std::array<StepSamples, kMaxScanLines> steps;
 
-  std::array<float, kMaxLineLength> buf{};
+  std::array<float, kMaxLineLength> buf;
   IsefConfig isef = config.isef;
+  const int margin = isef_margin(isef.b_isef);
+  const int reach = margin + kIsefReach;
   const double mid = 0.5 * (n - 1);
   // Visit the centre line first, then alternately one line above and one below.
   const int centre = n / 2;
   int found = 0;
   double sum_b = 0, sum_a = 0, sum_bb = 0, sum_ab = 0;  // running OLS of a(b) for the window
+  std::array<double, kMaxScanLines> a0s{};
   for (int step = 0; step < n; ++step) {
     const int offset = (step + 1) / 2;
     const int k = step == 0 ? centre : ((step % 2 == 1) ? centre + offset : centre - offset);
     if (k < 0 || k >= n) continue;
     ScanPoint& p = scan.points[static_cast<std::size_t>(k)];
     p.b = (k - mid) * config.line_spacing;
-    const LineSamples s = sample_line(image, g, p.b, buf);
+    const LineSamples s = line_geometry(image, g, p.b);
     if (s.count < 5) {
       p.status = EdgeStatus::line_too_short;
       if (step == 0) {
@@ -243,8 +264,16 @@ ContourScan scan_contour(const ImageView& image, const ScanConfig& config) {
         continue;
       }
     }
-    const std::span<const float> line(buf.data(), static_cast<std::size_t>(s.count));
-    const EdgeResult e = locate_edge(line, isef, begin, end);
+    // Rows are read in place; a rotated line is sampled only where the search reads it
+    // (isef_margin: the filters' tails beyond weigh below 1e-3).
+    EdgeResult e;
+    if (s.row >= 0) {
+      e = locate_edge(std::span<const std::uint8_t>(image.row(s.row), static_cast<std::size_t>(s.count)), isef, begin, end,
+                      margin);
+    } else {
+      fill_line(image, g, s, begin - reach, end + reach, buf);
+      e = locate_edge(std::span<const float>(buf.data(), static_cast<std::size_t>(s.count)), isef, begin, end, margin);
+    }
     p.status = e.status;
     if (!e.ok()) {
       if (step == 0) {
@@ -256,16 +285,54 @@ ContourScan scan_contour(const ImageView& image, const ScanConfig& config) {
     p.a = s.a0 + e.edge.position;
     p.strength = e.edge.strength;
     p.rising = e.edge.rising;
+    steps[static_cast<std::size_t>(k)] = e.edge.step;
+    a0s[static_cast<std::size_t>(k)] = s.a0;
     if (config.lock_polarity) isef.polarity = p.rising ? EdgePolarity::dark_to_bright : EdgePolarity::bright_to_dark;
-    p.u = g.u_c + p.a * g.ca - p.b * g.sa;
-    p.v = g.v_c - p.a * g.sa - p.b * g.ca;
-    p.x_p = p.u - c_x;
-    p.y_p = c_y - p.v;
     ++found;
     sum_a += p.a;
     sum_b += p.b;
     sum_bb += p.b * p.b;
     sum_ab += p.a * p.b;
+  }
+  // step_area once more with what the whole scan knows: the slope (an edge near a pixel
+  // border leaves part of its transition in the neighbour within the pixel's height) and the
+  // side levels pooled over the lines (less noise than one line's 8 pixels each).
+  if (isef.subpixel == SubpixelMethod::step_area && found >= 2) {
+    const double var_b = sum_bb - sum_b * sum_b / found;
+    const double slope = var_b > 1e-9 ? (sum_ab - sum_a * sum_b / found) / var_b : 0.0;
+    const double spill = 0.5 * std::fabs(slope);
+    float left_sum = 0.0f, right_sum = 0.0f;
+    int n_step = 0;
+    bool same_polarity = true;
+    for (int k = 0; k < n; ++k) {
+      const ScanPoint& p = scan.points[static_cast<std::size_t>(k)];
+      const StepSamples& st = steps[static_cast<std::size_t>(k)];
+      if (p.status != EdgeStatus::ok || !st.valid) continue;
+      if (p.rising != scan.points[static_cast<std::size_t>(centre)].rising) same_polarity = false;
+      left_sum += st.left;
+      right_sum += st.right;
+      ++n_step;
+    }
+    const bool pool = config.pool_levels && same_polarity && n_step >= 2;
+    const float left = n_step > 0 ? left_sum / static_cast<float>(n_step) : 0.0f;
+    const float right = n_step > 0 ? right_sum / static_cast<float>(n_step) : 0.0f;
+    for (int k = 0; k < n; ++k) {
+      ScanPoint& p = scan.points[static_cast<std::size_t>(k)];
+      const StepSamples& st = steps[static_cast<std::size_t>(k)];
+      if (p.status != EdgeStatus::ok || !st.valid) continue;
+      double pos = 0.0;
+      if (step_area_position(st, pool ? left : st.left, pool ? right : st.right, spill, isef.tail_sigmas, pos)) {
+        p.a = a0s[static_cast<std::size_t>(k)] + pos;
+      }
+    }
+  }
+  for (int k = 0; k < n; ++k) {
+    ScanPoint& p = scan.points[static_cast<std::size_t>(k)];
+    if (p.status != EdgeStatus::ok) continue;
+    p.u = g.u_c + p.a * g.ca - p.b * g.sa;
+    p.v = g.v_c - p.a * g.sa - p.b * g.ca;
+    p.x_p = p.u - c_x;
+    p.y_p = c_y - p.v;
   }
   fit_tangent(scan, config);
   return scan;

@@ -40,6 +40,9 @@ struct ScanConfig {
   double min_curve_radius = 0.0;
   int min_points = 5;         ///< fewer found points: the scan fails
   bool use_tls = true;        ///< TLS (6.9) or OLS line fit
+  /// step_area: the side levels of the edge averaged over the scan's lines (one object, one
+  /// background) instead of each line's own 8 + 8 pixels.
+  bool pool_levels = true;
   /// Resolve θ over the full circle from the edge polarity, so that (cos θ, sin θ) points from
   /// the dark object to the bright environment (used by rotated re-scans, where the contour
   /// may run in any direction). Off: θ in (-π/2, π/2) as in (6.9).

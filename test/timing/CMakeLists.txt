@@ -24,6 +24,20 @@ target_link_libraries(callgrind_core PRIVATE visforce_step_kernels)
 add_test(NAME timing.callgrind_core.smoke COMMAND callgrind_core solve_damped 10)
 set_tests_properties(timing.callgrind_core.smoke PROPERTIES LABELS "timing" TIMEOUT 60)
 
+# The OpenCV baseline of the contour scan in bench_vision (optional: the benchmark and its
+# precision report are built without it when CMake does not find OpenCV).
+find_package(OpenCV QUIET COMPONENTS core imgproc)
+if(TARGET bench_vision)
+  if(OpenCV_FOUND)
+    message(STATUS "bench_vision: OpenCV ${OpenCV_VERSION} found, the Sobel baseline is built")
+    target_compile_definitions(bench_vision PRIVATE VISFORCE_HAVE_OPENCV=1)
+    target_include_directories(bench_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    target_link_libraries(bench_vision PRIVATE opencv_core opencv_imgproc)
+  else()
+    message(STATUS "bench_vision: OpenCV (core, imgproc) not found, the Sobel baseline is not built (optional: apt-get install libopencv-dev)")
+  endif()
+endif()
+
 # Every partition step of step_kernels.hpp, in wall time.
 if(TARGET bench_steps)
   target_link_libraries(bench_steps PRIVATE visforce_step_kernels)

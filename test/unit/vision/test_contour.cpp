@@ -3,12 +3,14 @@
 // position along a circle, tangents transformed to a common frame, κ by least squares.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
 
 #include "core/units.hpp"
 #include "no_allocation.hpp"
+#include "../../timing/synthetic_images.hpp"
 #include "synthetic_image.hpp"
 #include "vision/contour_scanner.hpp"
 #include "vision/curvature.hpp"
@@ -60,6 +62,70 @@ TEST(ContourScanner, NoiseOnTheTangentParameters) {
   std::printf("  sigma=2 grey: rms x_p error %.4f px, rms theta error %.4f deg\n", rx, rt / kDeg);
   EXPECT_LT(rx, 0.05);
   EXPECT_LT(rt, 0.3 * kDeg);
+}
+
+// The precision figures of bench_vision --precision (docs/vision.md), on the same exact
+// generator (test/timing/synthetic_images.hpp: the exact dark area of each pixel, or its
+// Gaussian blur; this file's renderer quantises the coverage to 1/supersample², which the step
+// area would show): anti-aliased straight edges at 11 sub-pixel shifts and 9 angles (-4°..4°)
+// without noise, and the spread of x_p and θ over noisy images (σ = 2 grey levels). Thresholds
+// a little above what the step-area scan measures; the OpenCV 3×3 Sobel + parabola baseline
+// over the same 9 rows measures angle max 0.0104°, noise 0.0045 px / 0.047° (sharp) and
+// 0.39°, 0.0069 px (blur 0.6 px).
+TEST(ContourScanner, PrecisionOnSyntheticAntiAliasedEdges) {
+  for (double blur : {0.0, 0.6}) {
+    ImageBuffer<128, 128> img;
+    double shift_max = 0, angle_max = 0, angle_ss = 0;
+    int n = 0;
+    for (int ia = -4; ia <= 4; ++ia) {
+      for (int is = 0; is <= 20; is += 2) {
+        const double theta = ia * kDeg, x0 = is * 0.05 - 0.5;
+        timing::make_aa_edge(img, x0, theta, blur);
+        const ContourScan s = scan_contour(img.view());
+        ASSERT_TRUE(s.ok()) << to_string(s.status);
+        shift_max = std::max(shift_max, std::fabs(s.tangent.x_p - x0));
+        const double da = std::fabs(s.tangent.theta - theta) / kDeg;
+        angle_max = std::max(angle_max, da);
+        angle_ss += da * da;
+        ++n;
+      }
+    }
+    std::mt19937_64 rng(17);
+    double var_x = 0, var_t = 0;
+    int groups = 0;
+    for (double deg : {-2.0, 0.0, 2.0}) {
+      for (double x0 : {-0.37, 0.03, 0.43}) {
+        double sx = 0, sx2 = 0, st = 0, st2 = 0;
+        const int images = 100;
+        for (int k = 0; k < images; ++k) {
+          timing::make_aa_edge(img, x0, deg * kDeg, blur, 2.0, &rng);
+          const ContourScan s = scan_contour(img.view());
+          ASSERT_TRUE(s.ok());
+          sx += s.tangent.x_p;
+          sx2 += s.tangent.x_p * s.tangent.x_p;
+          st += s.tangent.theta;
+          st2 += s.tangent.theta * s.tangent.theta;
+        }
+        var_x += (sx2 - sx * sx / images) / (images - 1);
+        var_t += (st2 - st * st / images) / (images - 1);
+        ++groups;
+      }
+    }
+    const double noise_x = std::sqrt(var_x / groups), noise_t = std::sqrt(var_t / groups) / kDeg;
+    std::printf("  blur %.1f: shift max %.4f px, angle max %.4f rms %.4f deg, noise x_p %.5f px theta %.4f deg\n", blur,
+                shift_max, angle_max, std::sqrt(angle_ss / n), noise_x, noise_t);
+    if (blur == 0.0) {
+      EXPECT_LT(shift_max, 0.003);
+      EXPECT_LT(angle_max, 0.021);
+      EXPECT_LT(noise_x, 0.0052);
+      EXPECT_LT(noise_t, 0.056);
+    } else {
+      EXPECT_LT(shift_max, 0.010);
+      EXPECT_LT(angle_max, 0.065);
+      EXPECT_LT(noise_x, 0.0115);
+      EXPECT_LT(noise_t, 0.12);
+    }
+  }
 }
 
 TEST(ContourScanner, OlsAndTlsAgreeOnNearVerticalContours) {
