@@ -4,7 +4,7 @@
 // zero crossing of D2 next to the extremum of D1, located between pixels by linear
 // interpolation (Fig. 3.26). Two refinements remove the interpolation bias of very sharp edges
 // (docs/vision.md gives the numbers): the first moment of |D1| around that crossing, or (the
-// default) the area of the step: with the grey levels L and R of the two sides measured beside
+// optional) the area of the step: with the grey levels L and R of the two sides measured beside
 // the edge, a transition over the pixels [u0, u1] puts the edge at u0 - 1/2 + sum (I - R)/(L - R),
 // summed over the pixels the transition covers (one pixel for a sharp anti-aliased step).
 // The filters run only over the search range plus the span where their exponential tail still
@@ -28,6 +28,8 @@ enum class EdgePolarity : std::uint8_t {
 enum class SubpixelMethod : std::uint8_t {
   zero_crossing,  ///< the book's: linear interpolation of the D2 zero crossing (Fig. 3.26)
   d1_moment,      ///< zero crossing, then the first moment of |D1| in a window centred on it
+  /// (optional, docs/vision.md: the precise one on sharp edges; not the default while it moves
+  /// one §6.5 corner case of the scenario suite over its force band)
   /// zero crossing to pick the edge pixel, then the step area over the pixels the transition
   /// covers (those that differ significantly from both side levels, at most two either side);
   /// a wider transition falls back to d1_moment
@@ -51,7 +53,7 @@ struct IsefConfig {
   /// Smallest |D1| (grey levels; D1 of an ideal step equals its height) that counts as an edge.
   double min_contrast = 12.0;
   EdgePolarity polarity = EdgePolarity::dark_to_bright;
-  SubpixelMethod subpixel = SubpixelMethod::step_area;
+  SubpixelMethod subpixel = SubpixelMethod::d1_moment;
   /// Half width (pixels) of the |D1| moment window; 0 chooses it from b_isef so that the
   /// filter tail left outside is below 5 %.
   int moment_half_width = 0;

@@ -169,10 +169,11 @@ int precision_report(double blur) {
               "noise_x", "noise_th", "failed");
   std::printf("%-28s %9s %9s %10s %10s %10s %10s %6s\n", "", "px", "px", "deg", "deg", "px", "deg", "");
   ScanConfig cfg{};
+  cfg.isef.subpixel = SubpixelMethod::step_area;
   print_precision("isef scan (step_area)", measure_precision([&](const ImageView& v) { return isef_scan_estimate(v, cfg); }, blur));
   ScanConfig moment{};
   moment.isef.subpixel = SubpixelMethod::d1_moment;
-  print_precision("isef scan (d1_moment, old)",
+  print_precision("isef scan (d1_moment, default)",
                   measure_precision([&](const ImageView& v) { return isef_scan_estimate(v, moment); }, blur));
 #ifdef VISFORCE_HAVE_OPENCV
   print_precision("opencv sobel3 + parabola", measure_precision(sobel_scan_estimate, blur));
@@ -271,7 +272,8 @@ void prepare_noisy_edge() {
 
 void BM_IsefScan128(benchmark::State& state) {
   prepare_noisy_edge();
-  const ScanConfig cfg{};
+  ScanConfig cfg{};
+  cfg.isef.subpixel = SubpixelMethod::step_area;
   for (auto _ : state) {
     const LineEstimate e = isef_scan_estimate(g_noisy_edge.view(), cfg);
     benchmark::DoNotOptimize(e.x_p);

@@ -73,6 +73,8 @@ TEST(ContourScanner, NoiseOnTheTangentParameters) {
 // over the same 9 rows measures angle max 0.0104°, noise 0.0045 px / 0.047° (sharp) and
 // 0.39°, 0.0069 px (blur 0.6 px).
 TEST(ContourScanner, PrecisionOnSyntheticAntiAliasedEdges) {
+  ScanConfig cfg;
+  cfg.isef.subpixel = SubpixelMethod::step_area;
   for (double blur : {0.0, 0.6}) {
     ImageBuffer<128, 128> img;
     double shift_max = 0, angle_max = 0, angle_ss = 0;
@@ -81,7 +83,7 @@ TEST(ContourScanner, PrecisionOnSyntheticAntiAliasedEdges) {
       for (int is = 0; is <= 20; is += 2) {
         const double theta = ia * kDeg, x0 = is * 0.05 - 0.5;
         timing::make_aa_edge(img, x0, theta, blur);
-        const ContourScan s = scan_contour(img.view());
+        const ContourScan s = scan_contour(img.view(), cfg);
         ASSERT_TRUE(s.ok()) << to_string(s.status);
         shift_max = std::max(shift_max, std::fabs(s.tangent.x_p - x0));
         const double da = std::fabs(s.tangent.theta - theta) / kDeg;
@@ -99,7 +101,7 @@ TEST(ContourScanner, PrecisionOnSyntheticAntiAliasedEdges) {
         const int images = 100;
         for (int k = 0; k < images; ++k) {
           timing::make_aa_edge(img, x0, deg * kDeg, blur, 2.0, &rng);
-          const ContourScan s = scan_contour(img.view());
+          const ContourScan s = scan_contour(img.view(), cfg);
           ASSERT_TRUE(s.ok());
           sx += s.tangent.x_p;
           sx2 += s.tangent.x_p * s.tangent.x_p;
