@@ -1,6 +1,8 @@
 #include "path/matching.hpp"
 
 #include <cmath>
+#include <limits>
+#include <span>
 
 namespace visforce::path {
 
@@ -49,14 +51,18 @@ Result<PathMatch> match_position(const PathLog& log, double x, double y, double 
   const int n = log.size();
   if (n < 2) return Status::not_ready;
   if (!std::isfinite(x) || !std::isfinite(y)) return Status::invalid_argument;
+  // The nearest entry: the two contiguous runs of the ring in order (the first of equals wins).
   int h = 0;
-  double best = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const PathEntry& e = log.at(i);
-    const double d2 = (e.x - x) * (e.x - x) + (e.y - y) * (e.y - y);
-    if (i == 0 || d2 < best) {
-      best = d2;
-      h = i;
+  double best = std::numeric_limits<double>::infinity();
+  int i = 0;
+  for (const std::span<const PathEntry> run : {log.first_run(), log.second_run()}) {
+    for (const PathEntry& e : run) {
+      const double d2 = (e.x - x) * (e.x - x) + (e.y - y) * (e.y - y);
+      if (d2 < best) {
+        best = d2;
+        h = i;
+      }
+      ++i;
     }
   }
   // The better of the segments before and after h.

@@ -22,13 +22,6 @@ void PathLog::clear() {
   dropped_ = 0;
 }
 
-const PathEntry& PathLog::at(int i) const {
-  if (i < 0) i = 0;
-  if (i >= size_) i = size_ - 1;
-  if (i < 0) i = 0;
-  return ring_[(head_ + i) % kPathLogCapacity];
-}
-
 void PathLog::truncate(int from) {
   if (from < 0) from = 0;
   if (from < size_) size_ = from;

@@ -19,7 +19,9 @@
 // camera stood still or measured behind the last entry), which keeps the curvature fit well
 // posed.
 
+#include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "core/status.hpp"
 
@@ -59,8 +61,22 @@ class PathLog {
   bool empty() const { return size_ == 0; }
   /// Logical index 0 = oldest kept entry, size()-1 = newest. No range check beyond an assert-
   /// free clamp: callers use 0 <= i < size().
-  const PathEntry& at(int i) const;
+  const PathEntry& at(int i) const {
+    if (i >= size_) i = size_ - 1;
+    if (i < 0) i = 0;
+    return ring_[(head_ + i) % kPathLogCapacity];
+  }
   const PathEntry& newest() const { return at(size_ - 1); }
+  /// The entries oldest first as two contiguous runs of the ring (the second empty unless the
+  /// ring wraps): a scan over the whole log without the index arithmetic of at().
+  std::span<const PathEntry> first_run() const {
+    const int n = head_ + size_ <= kPathLogCapacity ? size_ : kPathLogCapacity - head_;
+    return {ring_ + head_, static_cast<std::size_t>(n)};
+  }
+  std::span<const PathEntry> second_run() const {
+    const int n = head_ + size_ <= kPathLogCapacity ? 0 : head_ + size_ - kPathLogCapacity;
+    return {ring_, static_cast<std::size_t>(n)};
+  }
   /// Entries dropped from the front since clear() (logical index i is global index i + dropped()).
   std::int64_t dropped() const { return dropped_; }
 
