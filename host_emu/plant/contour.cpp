@@ -117,14 +117,8 @@ double Contour::sign_and_normal(const Vec2& q, const Nearest& f, Vec2& normal, b
   }
   // Vertex: the sign comes from the pseudo-normal (sum of the two one-sided normals); the
   // gradient of the distance points along q - v.
-  const Segment& before = *segments_[static_cast<std::size_t>((vertex_segment + n - 1) % n)];
-  const Segment& after = *segments_[static_cast<std::size_t>(vertex_segment)];
-  Vec2 pb, tb, pa, ta;
-  double k;
-  before.eval(before.param_end(), pb, tb, k);
-  after.eval(after.param_begin(), pa, ta, k);
-  Vec2 pseudo = right_normal(tb) + right_normal(ta);
-  if (pseudo.squaredNorm() < 1e-24) pseudo = right_normal(ta);
+  Vec2 pa, pseudo;
+  corner_vertex(vertex_segment, pa, pseudo);
   const double sign = diff.dot(pseudo) >= 0.0 ? 1.0 : -1.0;
   if (dist > 0.0) {
     normal = sign * diff / dist;
@@ -132,6 +126,18 @@ double Contour::sign_and_normal(const Vec2& q, const Nearest& f, Vec2& normal, b
     normal = pseudo.normalized();
   }
   return sign * dist;
+}
+
+void Contour::corner_vertex(int i, Vec2& point, Vec2& pseudo_normal) const {
+  const int n = segment_count();
+  const Segment& before = *segments_[static_cast<std::size_t>((i + n - 1) % n)];
+  const Segment& after = *segments_[static_cast<std::size_t>(i)];
+  Vec2 pb, tb, ta;
+  double k;
+  before.eval(before.param_end(), pb, tb, k);
+  after.eval(after.param_begin(), point, ta, k);
+  pseudo_normal = right_normal(tb) + right_normal(ta);
+  if (pseudo_normal.squaredNorm() < 1e-24) pseudo_normal = right_normal(ta);
 }
 
 double Contour::signed_distance(const Vec2& q, ClosestHint* hint, Vec2* gradient) const {

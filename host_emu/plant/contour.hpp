@@ -125,6 +125,9 @@ class Contour {
   /// Turning angle of the tangent at the start of segment i (rad, > 0 left turn = convex
   /// corner); 0 where the outline is smooth.
   double corner_turn(int i) const { return turns_[static_cast<std::size_t>(i)]; }
+  /// The vertex at the start of segment i and its pseudo-normal, the sum of the two one-sided
+  /// right normals (the sign of the distance near a sharp corner).
+  void corner_vertex(int i, Vec2& point, Vec2& pseudo_normal) const;
   /// True when the bounding box of a segment other than `segment` lies closer than d to q
   /// (so that no other segment can hold a point closer than d when it returns false).
   bool other_segment_within(const Vec2& q, int segment, double d) const;

@@ -611,9 +611,10 @@ bool CameraRenderer::render_field_fast(const PlanarScene& scene, const Pose& T_a
       std::memset(&cls_[0], in ? 1 : 0, static_cast<std::size_t>(W));
       known = 0;
     }
-    // Downwards from the first known row, then upwards from it.
+    // Downwards from the first known row, then upwards from it: each row without a shaded
+    // pixel takes its side from the nearest known row before it.
     int last = known;
-    for (int k = known + 1; k < rows; ++k) {
+    auto settle = [&](int k) {
       RowRef& r = row_ref_[static_cast<std::size_t>(k)];
       if (r.state == 1) {
         last = k;
@@ -623,19 +624,10 @@ bool CameraRenderer::render_field_fast(const PlanarScene& scene, const Pose& T_a
         r = RowRef{1, 0, in};
         last = k;
       }
-    }
+    };
+    for (int k = known + 1; k < rows; ++k) settle(k);
     last = known;
-    for (int k = known - 1; k >= 0; --k) {
-      RowRef& r = row_ref_[static_cast<std::size_t>(k)];
-      if (r.state == 1) {
-        last = k;
-      } else if (r.state == 0) {
-        const bool in = side_from(last, k);
-        std::memset(&cls_[static_cast<std::size_t>(k) * static_cast<std::size_t>(W)], in ? 1 : 0, static_cast<std::size_t>(W));
-        r = RowRef{1, 0, in};
-        last = k;
-      }
-    }
+    for (int k = known - 1; k >= 0; --k) settle(k);
   }
   // Noise in the reference path's order (blocks, then rows, then columns): the same draws land
   // on the same pixels.

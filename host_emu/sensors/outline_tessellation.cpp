@@ -7,8 +7,6 @@ namespace visforce::emu {
 
 namespace {
 
-Vec2 right_of(const Vec2& t) { return Vec2(t.y(), -t.x()); }
-
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // Distance from x to the segment [a, b].
@@ -65,14 +63,8 @@ OutlineTessellation::OutlineTessellation(const Contour& contour, double toleranc
   std::vector<int> vertex_of(static_cast<std::size_t>(n), -1);
   for (int i = 0; i < n; ++i) {
     if (contour.corner_turn(i) == 0.0) continue;
-    const Segment& before = contour.segment((i + n - 1) % n);
-    const Segment& after = contour.segment(i);
-    Vec2 pb, tb, pa, ta;
-    double k;
-    before.eval(before.param_end(), pb, tb, k);
-    after.eval(after.param_begin(), pa, ta, k);
-    Vec2 pseudo = right_of(tb) + right_of(ta);
-    if (pseudo.squaredNorm() < 1e-24) pseudo = right_of(ta);
+    Vec2 pa, pseudo;
+    contour.corner_vertex(i, pa, pseudo);
     vertex_of[static_cast<std::size_t>(i)] = static_cast<int>(vertex_point_.size());
     vertex_point_.push_back(pa);
     vertex_pseudo_.push_back(pseudo);
