@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -177,7 +178,7 @@ RunVerdict check_run_invariants(const std::string& dir, int exit_status, const s
   // drives down in order, at 0 V all along (stopping, braking, disabled).
   const bool trip = j["safety"]["reason"].is_string();
   auto zero_volts = [&](int ds) { return trip ? (ds == 0 || ds == 6) : (ds == 0 || ds == 4 || ds == 5 || ds == 6); };
-  double stopped_at_s = kFaultForever;  // the first stopped cycle
+  double stopped_at_s = std::numeric_limits<double>::infinity();  // the first stopped cycle (none: never)
   if (v.outcome == "safe_stop" && phase >= 0 && drive >= 0) {
     bool stopped = false;
     for (std::size_t r = 0; r < ctl.rows.size(); ++r) {

@@ -61,7 +61,7 @@ void GreyNoise::fill(std::uint8_t* px, int n, const std::uint8_t* table) {
     bits >>= 12;
   }
   if (n >= 5) {
-    NoiseStream r = rng_;  // in registers for the loop
+    Xoshiro256 r = rng_;  // a local copy: its state stays in registers for the loop
     for (; n >= 5; n -= 5, px += 5) {
       const std::uint64_t b = r.next();
       px[0] = table[b & 0xFFFu];

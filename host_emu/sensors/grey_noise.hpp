@@ -10,34 +10,9 @@
 #include <cstdint>
 #include <vector>
 
-namespace visforce::emu {
+#include "plant/random.hpp"
 
-/// xoshiro256** seeded through splitmix64: the same numbers as plant/random.hpp's Xoshiro256
-/// (test_renderer_equality checks it), with its state copyable into locals for the fill loop.
-struct NoiseStream {
-  std::uint64_t s[4];
-  void reseed(std::uint64_t seed) {
-    for (auto& word : s) {
-      seed += 0x9E3779B97F4A7C15ull;
-      std::uint64_t z = seed;
-      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-      word = z ^ (z >> 31);
-    }
-  }
-  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  std::uint64_t next() {
-    const std::uint64_t result = rotl(s[1] * 5, 7) * 9;
-    const std::uint64_t t = s[1] << 17;
-    s[2] ^= s[0];
-    s[3] ^= s[1];
-    s[1] ^= s[2];
-    s[0] ^= s[3];
-    s[2] ^= t;
-    s[3] = rotl(s[3], 45);
-    return result;
-  }
-};
+namespace visforce::emu {
 
 class GreyNoise {
  public:
@@ -73,7 +48,7 @@ class GreyNoise {
 
   static constexpr int kTables = 8;
   double sigma_;
-  NoiseStream rng_;
+  Xoshiro256 rng_;  ///< copied into a local for the fill loop (kept in registers)
   std::vector<float> quantile_;  // 4096 standard normal quantiles
   std::uint64_t bits_ = 0;
   int bits_left_ = 0;

@@ -118,15 +118,6 @@ void along(const Workpiece& wp, const std::string& name, const std::vector<doubl
   }
 }
 
-TEST(RendererEquality, NoiseStreamIsXoshiro256) {
-  for (std::uint64_t seed : {1ull, 17ull, 2654435778ull}) {
-    Xoshiro256 a(seed);
-    NoiseStream b;
-    b.reseed(seed);
-    for (int i = 0; i < 1000; ++i) ASSERT_EQ(a.next(), b.next()) << seed << " " << i;
-  }
-}
-
 TEST(RendererEquality, SinePlateE1) {
   const Workpiece wp = sine_plate_e1();
   PlanarScene scene;
